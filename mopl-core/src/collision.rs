@@ -1,0 +1,429 @@
+//! The collision world on parry3d-f64: robot links, fixed obstacles and movable objects, with a
+//! bounding-sphere pre-test before each exact test and counters of queries and of free answers.
+//!
+//! parry 0.31 speaks glam types; the conversion from nalgebra happens once per body pose here.
+
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use parry3d_f64::math::{Pose3, Rot3, Vec3 as PVec3};
+use parry3d_f64::query;
+use parry3d_f64::shape::{Ball, Capsule, ConvexPolyhedron, Cuboid, Cylinder, SharedShape};
+use serde::{Deserialize, Serialize};
+
+use crate::robot::Robot;
+use crate::space::ObjectPose;
+use crate::trajectory::Contact;
+use crate::{CoreError, Iso3, Point3};
+
+/// A collision shape as the project describes it. Cylinders and capsules stand along their z axis.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum Shape {
+    /// A ball.
+    Sphere {
+        /// Radius [m].
+        radius: f64,
+    },
+    /// A box given by its half extents.
+    Cuboid {
+        /// Half extents along x, y, z [m].
+        half_extents: [f64; 3],
+    },
+    /// An upright cylinder.
+    Cylinder {
+        /// Radius [m].
+        radius: f64,
+        /// Half height [m].
+        half_height: f64,
+    },
+    /// An upright capsule (the half height excludes the caps).
+    Capsule {
+        /// Radius [m].
+        radius: f64,
+        /// Half height of the straight part [m].
+        half_height: f64,
+    },
+    /// The convex hull of points.
+    Convex {
+        /// Points in the shape's frame.
+        points: Vec<[f64; 3]>,
+    },
+}
+
+impl Shape {
+    fn check(&self) -> Result<(), CoreError> {
+        let pos = |what: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(CoreError::NotPositive {
+                    what: what.into(),
+                    value: v,
+                })
+            }
+        };
+        match self {
+            Shape::Sphere { radius } => pos("radius", *radius),
+            Shape::Cuboid { half_extents } => {
+                half_extents.iter().try_for_each(|h| pos("half extent", *h))
+            }
+            Shape::Cylinder { radius, half_height } | Shape::Capsule { radius, half_height } => {
+                pos("radius", *radius)?;
+                pos("half height", *half_height)
+            }
+            Shape::Convex { points } => {
+                if points.len() < 4 || points.iter().flatten().any(|v| !v.is_finite()) {
+                    Err(CoreError::Invalid(
+                        "a convex shape needs at least 4 finite points".into(),
+                    ))
+                } else {
+                    Ok(())
+                }
+            }
+        }
+    }
+
+    /// Radius of a sphere about the shape's origin that contains it.
+    pub fn bounding_radius(&self) -> f64 {
+        match self {
+            Shape::Sphere { radius } => *radius,
+            Shape::Cuboid { half_extents: h } => (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]).sqrt(),
+            Shape::Cylinder {
+                radius,
+                half_height,
+            } => (radius * radius + half_height * half_height).sqrt(),
+            Shape::Capsule {
+                radius,
+                half_height,
+            } => radius + half_height,
+            Shape::Convex { points } => points
+                .iter()
+                .map(|p| (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt())
+                .fold(0.0, f64::max),
+        }
+    }
+
+    /// The parry shape and the rotation that makes parry's y-axis shapes stand along z.
+    fn to_parry(&self) -> Result<(SharedShape, Pose3), CoreError> {
+        self.check()?;
+        let y_to_z = Pose3::from_rotation(Rot3::from_rotation_x(std::f64::consts::FRAC_PI_2));
+        Ok(match self {
+            Shape::Sphere { radius } => (SharedShape::new(Ball::new(*radius)), Pose3::IDENTITY),
+            Shape::Cuboid { half_extents: h } => (
+                SharedShape::new(Cuboid::new(PVec3::new(h[0], h[1], h[2]))),
+                Pose3::IDENTITY,
+            ),
+            Shape::Cylinder {
+                radius,
+                half_height,
+            } => (
+                SharedShape::new(Cylinder::new(*half_height, *radius)),
+                y_to_z,
+            ),
+            Shape::Capsule {
+                radius,
+                half_height,
+            } => (
+                SharedShape::new(Capsule::new_y(*half_height, *radius)),
+                y_to_z,
+            ),
+            Shape::Convex { points } => {
+                let pts: Vec<PVec3> = points.iter().map(|p| PVec3::new(p[0], p[1], p[2])).collect();
+                let hull = ConvexPolyhedron::from_convex_hull(&pts).ok_or_else(|| {
+                    CoreError::Invalid("the convex shape's points are degenerate".into())
+                })?;
+                (SharedShape::new(hull), Pose3::IDENTITY)
+            }
+        })
+    }
+}
+
+/// Converts a nalgebra isometry to parry's pose type.
+pub fn to_pose(iso: &Iso3) -> Pose3 {
+    let t = iso.translation.vector;
+    let q = iso.rotation.quaternion();
+    Pose3::from_parts(
+        PVec3::new(t.x, t.y, t.z),
+        Rot3::from_xyzw(q.i, q.j, q.k, q.w),
+    )
+}
+
+/// One shape placed in a body's frame.
+#[derive(Clone)]
+struct Part {
+    shape: SharedShape,
+    /// Pose of the shape in the body frame (including the y→z fix).
+    local: Iso3,
+    /// Parry's own correction, applied after `local`.
+    fix: Pose3,
+    /// Centre of the bounding sphere in the body frame.
+    centre: Point3,
+    radius: f64,
+}
+
+impl Part {
+    fn new(local: Iso3, shape: &Shape) -> Result<Part, CoreError> {
+        let (parry, fix) = shape.to_parry()?;
+        Ok(Part {
+            shape: parry,
+            centre: local * Point3::origin(),
+            local,
+            fix,
+            radius: shape.bounding_radius(),
+        })
+    }
+}
+
+/// Do two parts, each at its body's world pose, intersect? The bounding spheres are tested
+/// before any pose is converted for parry.
+fn parts_hit(a: &Part, a_body: &Iso3, b: &Part, b_body: &Iso3) -> bool {
+    let r = a.radius + b.radius;
+    if (a_body * a.centre - b_body * b.centre).norm_squared() > r * r {
+        return false;
+    }
+    let pa = to_pose(&(a_body * a.local)) * a.fix;
+    let pb = to_pose(&(b_body * b.local)) * b.fix;
+    // Unsupported pairs cannot occur with the shapes above; count them as contact to be safe.
+    query::intersection_test(&pa, &*a.shape, &pb, &*b.shape).map_or(true, |i| i.intersecting)
+}
+
+fn bodies_hit(a: &Body, a_pose: &Iso3, b: &Body, b_pose: &Iso3) -> bool {
+    a.parts
+        .iter()
+        .any(|pa| b.parts.iter().any(|pb| parts_hit(pa, a_pose, pb, b_pose)))
+}
+
+/// Identifies a body in the world.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum BodyId {
+    /// A robot link, by index.
+    Link(usize),
+    /// A fixed obstacle, by index.
+    Obstacle(usize),
+    /// A movable object, by index.
+    Object(usize),
+}
+
+/// Which bodies a query must consider.
+#[derive(Debug, Clone, Copy)]
+pub struct CheckScope<'a> {
+    /// Objects that may have moved and must be tested against obstacles and other objects;
+    /// `None` tests all of them.
+    pub moving_objects: Option<&'a [usize]>,
+    /// Pairs that are allowed to touch (for example the hand and a pushed object).
+    pub allowed: &'a [(BodyId, BodyId)],
+}
+
+impl CheckScope<'_> {
+    /// Everything against everything, nothing allowed.
+    pub const ALL: CheckScope<'static> = CheckScope {
+        moving_objects: None,
+        allowed: &[],
+    };
+
+    fn allows(&self, a: BodyId, b: BodyId) -> bool {
+        self.allowed
+            .iter()
+            .any(|&(x, y)| (x == a && y == b) || (x == b && y == a))
+    }
+}
+
+/// A named body with its parts.
+#[derive(Clone)]
+struct Body {
+    name: String,
+    parts: Vec<Part>,
+}
+
+/// The collision world of one problem.
+pub struct CollisionWorld {
+    obstacles: Vec<(Body, Iso3)>,
+    objects: Vec<Body>,
+    links: Vec<Body>,
+    self_pairs: Vec<(usize, usize)>,
+    queries: AtomicU64,
+    free: AtomicU64,
+}
+
+impl std::fmt::Debug for CollisionWorld {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("CollisionWorld")
+            .field("obstacles", &self.obstacles.len())
+            .field("objects", &self.objects.len())
+            .field("links", &self.links.len())
+            .finish()
+    }
+}
+
+impl CollisionWorld {
+    /// Builds the world from named obstacles (shape at a fixed pose), object shapes (in the
+    /// object's frame: origin at its centre) and the robot's links.
+    pub fn new(
+        robot: &dyn Robot,
+        obstacles: &[(String, Iso3, Shape)],
+        objects: &[(String, Shape)],
+    ) -> Result<CollisionWorld, CoreError> {
+        let obstacles = obstacles
+            .iter()
+            .map(|(n, p, s)| {
+                Ok((
+                    Body {
+                        name: n.clone(),
+                        parts: vec![Part::new(Iso3::identity(), s)?],
+                    },
+                    *p,
+                ))
+            })
+            .collect::<Result<_, CoreError>>()?;
+        let objects = objects
+            .iter()
+            .map(|(n, s)| {
+                Ok(Body {
+                    name: n.clone(),
+                    parts: vec![Part::new(Iso3::identity(), s)?],
+                })
+            })
+            .collect::<Result<_, CoreError>>()?;
+        let links = robot
+            .links()
+            .iter()
+            .map(|l| {
+                Ok(Body {
+                    name: l.name.clone(),
+                    parts: l
+                        .shapes
+                        .iter()
+                        .map(|(p, s)| Part::new(*p, s))
+                        .collect::<Result<_, CoreError>>()?,
+                })
+            })
+            .collect::<Result<_, CoreError>>()?;
+        Ok(CollisionWorld {
+            obstacles,
+            objects,
+            links,
+            self_pairs: robot.self_collision_pairs().to_vec(),
+            queries: AtomicU64::new(0),
+            free: AtomicU64::new(0),
+        })
+    }
+
+    /// The name of a body, for messages.
+    pub fn name(&self, id: BodyId) -> &str {
+        match id {
+            BodyId::Link(i) => &self.links[i].name,
+            BodyId::Obstacle(i) => &self.obstacles[i].0.name,
+            BodyId::Object(i) => &self.objects[i].name,
+        }
+    }
+
+    /// Number of fixed obstacles.
+    pub fn obstacle_count(&self) -> usize {
+        self.obstacles.len()
+    }
+
+    /// The first pair of bodies in contact, or `None` when the configuration is free. Counts one
+    /// query, and one free answer when free.
+    pub fn first_contact(
+        &self,
+        link_poses: &[Iso3],
+        objects: &[ObjectPose],
+        scope: CheckScope,
+    ) -> Option<(BodyId, BodyId)> {
+        self.queries.fetch_add(1, Ordering::Relaxed);
+        let hit = self.contact_uncounted(link_poses, objects, scope);
+        if hit.is_none() {
+            self.free.fetch_add(1, Ordering::Relaxed);
+        }
+        hit
+    }
+
+    /// `first_contact(..).is_none()`.
+    pub fn is_free(&self, link_poses: &[Iso3], objects: &[ObjectPose], scope: CheckScope) -> bool {
+        self.first_contact(link_poses, objects, scope).is_none()
+    }
+
+    fn contact_uncounted(
+        &self,
+        link_poses: &[Iso3],
+        objects: &[ObjectPose],
+        scope: CheckScope,
+    ) -> Option<(BodyId, BodyId)> {
+        // Object poses are few; a fixed buffer avoids allocating on the hot path.
+        let mut buf = [Iso3::identity(); 16];
+        let heap: Vec<Iso3>;
+        let object_poses: &[Iso3] = if objects.len() <= buf.len() {
+            for (b, o) in buf.iter_mut().zip(objects) {
+                *b = o.isometry();
+            }
+            &buf[..objects.len()]
+        } else {
+            heap = objects.iter().map(ObjectPose::isometry).collect();
+            &heap
+        };
+        let hit = |a: (&Body, &Iso3), b: (&Body, &Iso3)| bodies_hit(a.0, a.1, b.0, b.1);
+        for (l, (link, lp)) in self.links.iter().zip(link_poses).enumerate() {
+            let lid = BodyId::Link(l);
+            for (o, (ob, op)) in self.obstacles.iter().enumerate() {
+                if !scope.allows(lid, BodyId::Obstacle(o)) && hit((link, lp), (ob, op)) {
+                    return Some((lid, BodyId::Obstacle(o)));
+                }
+            }
+            for (o, (ob, op)) in self.objects.iter().zip(object_poses).enumerate() {
+                if !scope.allows(lid, BodyId::Object(o)) && hit((link, lp), (ob, op)) {
+                    return Some((lid, BodyId::Object(o)));
+                }
+            }
+        }
+        for &(a, b) in &self.self_pairs {
+            if hit((&self.links[a], &link_poses[a]), (&self.links[b], &link_poses[b])) {
+                return Some((BodyId::Link(a), BodyId::Link(b)));
+            }
+        }
+        let all: Vec<usize>;
+        let moving = match scope.moving_objects {
+            Some(m) => m,
+            None => {
+                all = (0..self.objects.len()).collect();
+                &all
+            }
+        };
+        for &i in moving {
+            let me = (&self.objects[i], &object_poses[i]);
+            let id = BodyId::Object(i);
+            for (o, (ob, op)) in self.obstacles.iter().enumerate() {
+                if !scope.allows(id, BodyId::Obstacle(o)) && hit(me, (ob, op)) {
+                    return Some((id, BodyId::Obstacle(o)));
+                }
+            }
+            for (o, (ob, op)) in self.objects.iter().zip(object_poses).enumerate() {
+                // With every object moving, test each unordered pair once.
+                let skip = o == i || (scope.moving_objects.is_none() && o < i);
+                if !skip && !scope.allows(id, BodyId::Object(o)) && hit(me, (ob, op)) {
+                    return Some((id, BodyId::Object(o)));
+                }
+            }
+        }
+        None
+    }
+
+    /// (queries, free answers) since the world was built.
+    pub fn counts(&self) -> (u64, u64) {
+        (
+            self.queries.load(Ordering::Relaxed),
+            self.free.load(Ordering::Relaxed),
+        )
+    }
+
+    /// The pairs a contact state allows to touch: the robot's tool links and the object it
+    /// pushes or holds.
+    pub fn allowed_pairs(robot: &dyn Robot, contact: &Contact) -> Vec<(BodyId, BodyId)> {
+        match contact.object() {
+            Some(o) => robot
+                .tool_links()
+                .iter()
+                .map(|&l| (BodyId::Link(l), BodyId::Object(o)))
+                .collect(),
+            None => Vec::new(),
+        }
+    }
+}

@@ -1,0 +1,189 @@
+//! Goal sets: per coordinate fixed, free or a range, and the projection of a sample onto them
+//! (PROJ SAMP of Algorithm 1).
+
+use serde::{Deserialize, Serialize};
+
+use crate::space::{Config, ObjectPose, Sample, angle_diff};
+
+/// What the goal asks of one coordinate.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum CoordGoal {
+    /// Exactly this value (within the goal tolerance).
+    Fixed(f64),
+    /// Any value.
+    Free,
+    /// Any value in `[lo, hi]`.
+    Range(f64, f64),
+}
+
+impl CoordGoal {
+    /// Does `v` satisfy this coordinate's goal? `angular` wraps differences.
+    pub fn accepts(&self, v: f64, tol: f64, angular: bool) -> bool {
+        match *self {
+            CoordGoal::Fixed(g) => {
+                let d = if angular { angle_diff(v, g) } else { v - g };
+                d.abs() <= tol
+            }
+            CoordGoal::Free => true,
+            CoordGoal::Range(lo, hi) => v >= lo - tol && v <= hi + tol,
+        }
+    }
+
+    /// The goal value nearest to `v`.
+    pub fn project(&self, v: f64) -> f64 {
+        match *self {
+            CoordGoal::Fixed(g) => g,
+            CoordGoal::Free => v,
+            CoordGoal::Range(lo, hi) => v.clamp(lo, hi),
+        }
+    }
+
+    /// True when the coordinate is pinned to one value.
+    pub fn is_fixed(&self) -> bool {
+        matches!(self, CoordGoal::Fixed(_))
+    }
+}
+
+/// The goal of one object: x, y, z, yaw.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ObjectGoal {
+    /// Per coordinate: x, y, z, yaw.
+    pub coords: [CoordGoal; 4],
+}
+
+impl ObjectGoal {
+    /// Any pose at all.
+    pub const FREE: ObjectGoal = ObjectGoal {
+        coords: [CoordGoal::Free; 4],
+    };
+
+    /// A fixed position with free yaw.
+    pub fn at(x: f64, y: f64, z: f64) -> ObjectGoal {
+        ObjectGoal {
+            coords: [
+                CoordGoal::Fixed(x),
+                CoordGoal::Fixed(y),
+                CoordGoal::Fixed(z),
+                CoordGoal::Free,
+            ],
+        }
+    }
+
+    /// True when no coordinate is constrained.
+    pub fn is_free(&self) -> bool {
+        self.coords.iter().all(|c| matches!(c, CoordGoal::Free))
+    }
+
+    /// Does `p` satisfy this goal?
+    pub fn accepts(&self, p: &ObjectPose, tol: f64) -> bool {
+        let v = [p.x, p.y, p.z, p.yaw];
+        self.coords
+            .iter()
+            .zip(v)
+            .enumerate()
+            .all(|(i, (c, v))| c.accepts(v, tol, i == 3))
+    }
+
+    /// The goal pose nearest to `p`.
+    pub fn project(&self, p: &ObjectPose) -> ObjectPose {
+        ObjectPose::new(
+            self.coords[0].project(p.x),
+            self.coords[1].project(p.y),
+            self.coords[2].project(p.z),
+            self.coords[3].project(p.yaw),
+        )
+    }
+}
+
+/// A goal set X_G: per-coordinate constraints on the robot and on every object.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Goal {
+    /// Per robot joint.
+    pub robot: Vec<CoordGoal>,
+    /// Per object.
+    pub objects: Vec<ObjectGoal>,
+    /// Tolerance of `Fixed` and `Range` coordinates.
+    pub tolerance: f64,
+}
+
+impl Goal {
+    /// Is `c` in the goal set?
+    pub fn contains(&self, c: &Config) -> bool {
+        self.robot
+            .iter()
+            .zip(&c.robot)
+            .all(|(g, v)| g.accepts(*v, self.tolerance, false))
+            && self
+                .objects
+                .iter()
+                .zip(&c.objects)
+                .all(|(g, p)| g.accepts(p, self.tolerance))
+    }
+
+    /// True when the robot's goal is any configuration.
+    pub fn robot_free(&self) -> bool {
+        self.robot.iter().all(|g| matches!(g, CoordGoal::Free))
+    }
+
+    /// PROJ SAMP: the goal configuration nearest to the sample. Subspaces undefined in the sample
+    /// and not fixed by the goal are filled by `fill_robot` / `fill_object` (random draws).
+    pub fn project(
+        &self,
+        s: &Sample,
+        mut fill_robot: impl FnMut() -> Vec<f64>,
+        mut fill_object: impl FnMut(usize) -> ObjectPose,
+    ) -> Config {
+        let robot = match &s.robot {
+            Some(q) => self.robot.iter().zip(q).map(|(g, v)| g.project(*v)).collect(),
+            None if self.robot.iter().all(CoordGoal::is_fixed) => {
+                self.robot.iter().map(|g| g.project(0.0)).collect()
+            }
+            None => {
+                let q = fill_robot();
+                self.robot.iter().zip(&q).map(|(g, v)| g.project(*v)).collect()
+            }
+        };
+        let objects = self
+            .objects
+            .iter()
+            .zip(&s.objects)
+            .enumerate()
+            .map(|(i, (g, o))| match o {
+                Some(p) => g.project(p),
+                None => g.project(&fill_object(i)),
+            })
+            .collect();
+        Config { robot, objects }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn projection_lands_in_goal() {
+        let g = Goal {
+            robot: vec![CoordGoal::Fixed(0.0), CoordGoal::Range(-1.0, 1.0)],
+            objects: vec![ObjectGoal::at(1.0, 2.0, 0.5), ObjectGoal::FREE],
+            tolerance: 1e-6,
+        };
+        let mut s = Sample::undefined(2);
+        s.robot = Some(vec![3.0, 3.0]);
+        let c = g.project(
+            &s,
+            || vec![0.0, 0.0],
+            |_| ObjectPose::new(-1.0, -1.0, 0.5, 0.0),
+        );
+        assert!(g.contains(&c));
+        assert_eq!(c.robot, vec![0.0, 1.0]);
+        assert_eq!(c.objects[1].x, -1.0);
+    }
+
+    #[test]
+    fn fixed_angle_accepts_wrapped_values() {
+        let c = CoordGoal::Fixed(std::f64::consts::PI);
+        assert!(c.accepts(-std::f64::consts::PI, 1e-9, true));
+        assert!(!c.accepts(-std::f64::consts::PI, 1e-9, false));
+    }
+}

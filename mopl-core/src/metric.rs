@@ -1,0 +1,50 @@
+//! The `Metric` trait: ρ between a tree vertex and a (possibly partial) sample, in the direction
+//! the tree grows, with an optional lower bound that nearest-neighbour indexes may prune with.
+
+use crate::space::{Config, ObjectPose, Sample};
+use crate::Iso3;
+
+/// Which way the motion runs between a vertex and a query.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Direction {
+    /// From the vertex to the query (the forward tree).
+    Forward,
+    /// From the query to the vertex (the backward tree).
+    Backward,
+}
+
+/// A tree vertex as a metric sees it: its configuration and its cached tool pose.
+#[derive(Debug, Clone, Copy)]
+pub struct VertexView<'a> {
+    /// The configuration.
+    pub config: &'a Config,
+    /// `robot.tool_pose(config.robot)`, computed once when the vertex was added.
+    pub tool: &'a Iso3,
+}
+
+/// A nearest-neighbour query: a sample, its tool pose when its robot is defined, a direction.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Query {
+    /// The sample; undefined subspaces take the vertex's value.
+    pub sample: Sample,
+    /// Tool pose of the sample's robot configuration, if defined.
+    pub tool: Option<Iso3>,
+    /// Direction of motion.
+    pub direction: Direction,
+}
+
+/// A distance ρ on X. Need not be symmetric (moving objects costs travel), must be ≥ 0 and 0
+/// between identical configurations.
+pub trait Metric: Send + Sync {
+    /// Registered name.
+    fn name(&self) -> &str;
+    /// ρ(vertex, query) in the query's direction.
+    fn distance(&self, v: VertexView, q: &Query) -> f64;
+    /// A lower bound of `distance` over every vertex whose object poses are `objects`, whatever
+    /// its robot configuration. Indexes group vertices by object poses and skip groups whose
+    /// bound exceeds the best distance found. 0 is always correct.
+    fn objects_lower_bound(&self, objects: &[ObjectPose], q: &Query) -> f64 {
+        let _ = (objects, q);
+        0.0
+    }
+}

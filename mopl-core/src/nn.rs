@@ -1,0 +1,65 @@
+//! The nearest-neighbour index trait and the linear-scan reference every faster index must match.
+
+use crate::metric::{Metric, Query, VertexView};
+use crate::space::Config;
+use crate::Iso3;
+
+/// An index over a tree's vertices. Ties are broken towards the smallest vertex id, so that all
+/// indexes return identical answers.
+pub trait NearestIndex: Send {
+    /// Registers vertex `id` (ids are dense and increasing).
+    fn insert(&mut self, id: usize, config: &Config);
+    /// The vertex nearest to `q` under `metric` and its distance; `None` when empty.
+    fn nearest(
+        &self,
+        q: &Query,
+        metric: &dyn Metric,
+        configs: &[Config],
+        tools: &[Iso3],
+    ) -> Option<(usize, f64)>;
+    /// Number of vertices indexed.
+    fn len(&self) -> usize;
+    /// True when nothing is indexed.
+    fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
+/// The reference: compares against every vertex.
+#[derive(Debug, Default, Clone)]
+pub struct LinearScan {
+    ids: Vec<usize>,
+}
+
+impl NearestIndex for LinearScan {
+    fn insert(&mut self, id: usize, _config: &Config) {
+        self.ids.push(id);
+    }
+
+    fn nearest(
+        &self,
+        q: &Query,
+        metric: &dyn Metric,
+        configs: &[Config],
+        tools: &[Iso3],
+    ) -> Option<(usize, f64)> {
+        let mut best: Option<(usize, f64)> = None;
+        for &id in &self.ids {
+            let d = metric.distance(
+                VertexView {
+                    config: &configs[id],
+                    tool: &tools[id],
+                },
+                q,
+            );
+            if best.is_none_or(|(bi, bd)| d < bd || (d == bd && id < bi)) {
+                best = Some((id, d));
+            }
+        }
+        best
+    }
+
+    fn len(&self) -> usize {
+        self.ids.len()
+    }
+}

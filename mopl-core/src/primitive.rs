@@ -1,0 +1,79 @@
+//! The `Primitive` trait: `is_useful` and `propagate` of the empty-space planner, for transit
+//! and transfer primitives alike.
+
+use std::time::Instant;
+
+use serde::{Deserialize, Serialize};
+
+use crate::problem::Problem;
+use crate::robot::IkGoal;
+use crate::space::Config;
+use crate::trajectory::Segment;
+use crate::Rng;
+
+/// Transit primitives leave every object where it is; transfer primitives move one.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum PrimitiveKind {
+    /// Objects unchanged throughout.
+    Transit,
+    /// An object moves.
+    Transfer,
+}
+
+/// What `propagate` returns: segments in empty space (no collision checks yet) from the start
+/// towards the target, and whether the target was reached.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Propagation {
+    /// The motion, possibly empty or partial.
+    pub segments: Vec<Segment>,
+    /// True when the last segment ends at the target.
+    pub reached: bool,
+}
+
+/// What a primitive may use while propagating.
+pub struct PropagateCtx<'a> {
+    /// The problem.
+    pub problem: &'a Problem,
+    /// The planner's random generator (for IK restarts, redundancy sampling).
+    pub rng: &'a mut Rng,
+    /// Seconds spent in inverse kinematics so far.
+    pub ik_seconds: f64,
+    /// Number of IK calls so far.
+    pub ik_calls: u64,
+}
+
+impl<'a> PropagateCtx<'a> {
+    /// A fresh context.
+    pub fn new(problem: &'a Problem, rng: &'a mut Rng) -> Self {
+        Self {
+            problem,
+            rng,
+            ik_seconds: 0.0,
+            ik_calls: 0,
+        }
+    }
+
+    /// Solves IK with the robot's solver, timing it; `None` when the robot has none or it fails.
+    pub fn solve_ik(&mut self, goal: &IkGoal, seed: &[f64]) -> Option<Vec<f64>> {
+        let ik = self.problem.robot.ik()?;
+        let t = Instant::now();
+        let q = ik.solve(goal, seed, self.rng);
+        self.ik_seconds += t.elapsed().as_secs_f64();
+        self.ik_calls += 1;
+        q
+    }
+}
+
+/// A manipulation primitive (Definition III.1).
+pub trait Primitive: Send + Sync {
+    /// The name it is registered under; segments carry it.
+    fn name(&self) -> &str;
+    /// Transit or transfer.
+    fn kind(&self) -> PrimitiveKind;
+    /// Cheap test: is the pair (from, towards) in the primitive's domain, so that propagating
+    /// could make progress? No IK here.
+    fn is_useful(&self, from: &Config, towards: &Config, problem: &Problem) -> bool;
+    /// A motion in empty space from `from` towards `towards`; partial when, for example, IK
+    /// fails or a maximum length applies.
+    fn propagate(&self, from: &Config, towards: &Config, ctx: &mut PropagateCtx) -> Propagation;
+}

@@ -1,0 +1,216 @@
+//! The multi-modal manipulation problem ⟨R, {O_i}, {B_j}, {p_k}, x_0, X_G⟩ of Definition III.2,
+//! plus support surfaces, the free-space sampling box and the collision-checking resolution.
+
+use std::sync::Arc;
+
+use crate::collision::{CheckScope, CollisionWorld, Shape};
+use crate::goal::Goal;
+use crate::primitive::Primitive;
+use crate::robot::Robot;
+use crate::space::{Config, ObjectPose, Space};
+use crate::{CoreError, Iso3};
+
+/// A movable object.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Object {
+    /// Name, for messages.
+    pub name: String,
+    /// Its collision shape, centred at the object's origin.
+    pub shape: Shape,
+}
+
+/// A horizontal support surface: objects resting on it have their centre at height `z` and
+/// their centre's x, y inside the rectangle.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Support {
+    /// Name, for messages.
+    pub name: String,
+    /// x range of object centres.
+    pub x: (f64, f64),
+    /// y range of object centres.
+    pub y: (f64, f64),
+    /// Height of a resting object's centre.
+    pub z: f64,
+}
+
+impl Support {
+    /// Does an object at `p` rest on this support (within `tol`)?
+    pub fn holds(&self, p: &ObjectPose, tol: f64) -> bool {
+        (p.z - self.z).abs() <= tol
+            && p.x >= self.x.0 - tol
+            && p.x <= self.x.1 + tol
+            && p.y >= self.y.0 - tol
+            && p.y <= self.y.1 + tol
+    }
+}
+
+/// A box in free space where held objects may be sampled.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SamplingBox {
+    /// Lower corner.
+    pub min: [f64; 3],
+    /// Upper corner.
+    pub max: [f64; 3],
+}
+
+/// Everything a planner needs to know about one task.
+pub struct Problem {
+    /// Name of the scenario.
+    pub name: String,
+    /// The robot.
+    pub robot: Arc<dyn Robot>,
+    /// The movable objects.
+    pub objects: Vec<Object>,
+    /// Support surfaces.
+    pub supports: Vec<Support>,
+    /// Free-space sampling region for held objects, if any.
+    pub sampling_box: Option<SamplingBox>,
+    /// The primitives the robot may apply.
+    pub primitives: Vec<Box<dyn Primitive>>,
+    /// Collision geometry of everything.
+    pub world: CollisionWorld,
+    /// x_0.
+    pub start: Config,
+    /// X_G.
+    pub goal: Goal,
+    /// Largest coordinate change between two collision checks along a motion.
+    pub resolution: f64,
+    /// Tolerance for "rests on a support" and "object unchanged".
+    pub tolerance: f64,
+}
+
+impl std::fmt::Debug for Problem {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Problem")
+            .field("name", &self.name)
+            .field("robot", &self.robot.name())
+            .field("objects", &self.objects.len())
+            .finish_non_exhaustive()
+    }
+}
+
+/// The parts of a problem, before the checks that [`Problem::new`] makes.
+pub struct ProblemParts {
+    /// Name of the scenario.
+    pub name: String,
+    /// The robot.
+    pub robot: Arc<dyn Robot>,
+    /// Fixed obstacles: name, pose, shape.
+    pub obstacles: Vec<(String, Iso3, Shape)>,
+    /// The movable objects.
+    pub objects: Vec<Object>,
+    /// Support surfaces.
+    pub supports: Vec<Support>,
+    /// Free-space sampling region.
+    pub sampling_box: Option<SamplingBox>,
+    /// The primitives.
+    pub primitives: Vec<Box<dyn Primitive>>,
+    /// x_0.
+    pub start: Config,
+    /// X_G.
+    pub goal: Goal,
+    /// Collision-checking resolution.
+    pub resolution: f64,
+}
+
+impl Problem {
+    /// Checks the parts for consistency (dimensions, limits, a collision-free start, objects on
+    /// supports) and builds the collision world.
+    pub fn new(p: ProblemParts) -> Result<Problem, CoreError> {
+        let dof = p.robot.dof();
+        let n = p.objects.len();
+        let dim = |what: &str, expected: usize, got: usize| {
+            if expected == got {
+                Ok(())
+            } else {
+                Err(CoreError::Dimension {
+                    what: what.into(),
+                    expected,
+                    got,
+                })
+            }
+        };
+        dim("start.robot", dof, p.start.robot.len())?;
+        dim("start.objects", n, p.start.objects.len())?;
+        dim("goal.robot", dof, p.goal.robot.len())?;
+        dim("goal.objects", n, p.goal.objects.len())?;
+        if !(p.resolution.is_finite() && p.resolution > 0.0) {
+            return Err(CoreError::NotPositive {
+                what: "resolution".into(),
+                value: p.resolution,
+            });
+        }
+        for (j, (l, v)) in p.robot.limits().iter().zip(&p.start.robot).enumerate() {
+            if !v.is_finite() || !l.contains(*v, 1e-9) {
+                return Err(CoreError::OutOfRange {
+                    what: format!("start.robot[{j}]"),
+                    value: *v,
+                    min: l.min,
+                    max: l.max,
+                });
+            }
+        }
+        let tolerance = 1e-6;
+        for (i, o) in p.start.objects.iter().enumerate() {
+            if ![o.x, o.y, o.z, o.yaw].iter().all(|v| v.is_finite()) {
+                return Err(CoreError::Invalid(format!(
+                    "start pose of object `{}` is not finite",
+                    p.objects[i].name
+                )));
+            }
+            if !p.supports.iter().any(|s| s.holds(o, tolerance)) {
+                return Err(CoreError::Invalid(format!(
+                    "object `{}` does not start on a support surface (at {:.3}, {:.3}, {:.3})",
+                    p.objects[i].name, o.x, o.y, o.z
+                )));
+            }
+        }
+        let objects: Vec<(String, Shape)> = p
+            .objects
+            .iter()
+            .map(|o| (o.name.clone(), o.shape.clone()))
+            .collect();
+        let world = CollisionWorld::new(&*p.robot, &p.obstacles, &objects)?;
+        let mut poses = vec![Iso3::identity(); p.robot.links().len()];
+        p.robot.link_poses(&p.start.robot, &mut poses);
+        if let Some((a, b)) = world.first_contact(&poses, &p.start.objects, CheckScope::ALL) {
+            return Err(CoreError::StartInCollision {
+                between: format!("`{}` and `{}`", world.name(a), world.name(b)),
+            });
+        }
+        Ok(Problem {
+            name: p.name,
+            robot: p.robot,
+            objects: p.objects,
+            supports: p.supports,
+            sampling_box: p.sampling_box,
+            primitives: p.primitives,
+            world,
+            start: p.start,
+            goal: p.goal,
+            resolution: p.resolution,
+            tolerance,
+        })
+    }
+
+    /// The layout of X.
+    pub fn space(&self) -> Space {
+        Space {
+            robot_limits: self.robot.limits().to_vec(),
+            objects: self.objects.len(),
+        }
+    }
+
+    /// The support an object at `p` rests on, if any.
+    pub fn support_of(&self, p: &ObjectPose) -> Option<usize> {
+        self.supports.iter().position(|s| s.holds(p, self.tolerance))
+    }
+
+    /// The primitive registered under `name`.
+    pub fn primitive(&self, name: &str) -> Option<&dyn Primitive> {
+        self.primitives
+            .iter()
+            .find(|p| p.name() == name)
+            .map(|p| &**p)
+    }
+}

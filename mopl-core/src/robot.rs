@@ -1,0 +1,104 @@
+//! The `Robot` trait (joint limits, forward kinematics of links and tool, collision shapes per
+//! link) and the optional inverse-kinematics capability.
+
+use std::fmt::Debug;
+
+use serde::{Deserialize, Serialize};
+
+use crate::collision::Shape;
+use crate::{Iso3, Point3, Rng, Vec3};
+
+/// Bounds of one joint.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct JointLimit {
+    /// Lowest value.
+    pub min: f64,
+    /// Highest value.
+    pub max: f64,
+}
+
+impl JointLimit {
+    /// Does `v` lie within the limit (with tolerance `tol`)?
+    pub fn contains(&self, v: f64, tol: f64) -> bool {
+        v >= self.min - tol && v <= self.max + tol
+    }
+
+    /// Width of the interval.
+    pub fn span(&self) -> f64 {
+        self.max - self.min
+    }
+}
+
+/// A rigid link of a robot and its collision geometry, given in the link's frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Link {
+    /// Link name, for messages.
+    pub name: String,
+    /// Collision shapes with their poses in the link frame.
+    pub shapes: Vec<(Iso3, Shape)>,
+}
+
+/// Orientation requirement of an IK goal.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Orientation {
+    /// Only the position matters.
+    Free,
+    /// The tool frame must have exactly this orientation.
+    Fixed(nalgebra::UnitQuaternion<f64>),
+    /// As `nominal`, but any rotation about the world `axis` is allowed (5-D target).
+    FreeAbout {
+        /// Axis of the free rotation (world frame).
+        axis: nalgebra::Unit<Vec3>,
+        /// One acceptable orientation.
+        nominal: nalgebra::UnitQuaternion<f64>,
+    },
+}
+
+/// A target for the tool frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IkGoal {
+    /// Where the tool frame's origin must be.
+    pub position: Point3,
+    /// How it must be turned.
+    pub orientation: Orientation,
+}
+
+/// Inverse kinematics: a capability some robots offer.
+pub trait InverseKinematics: Send + Sync {
+    /// A joint vector inside the limits that puts the tool at `goal`, starting the search from
+    /// `seed`; `None` when none was found.
+    fn solve(&self, goal: &IkGoal, seed: &[f64], rng: &mut Rng) -> Option<Vec<f64>>;
+}
+
+/// A robot: kinematics and collision geometry. Object safe; optional powers default to `None`.
+pub trait Robot: Send + Sync + Debug {
+    /// Name, for messages.
+    fn name(&self) -> &str;
+    /// One limit per degree of freedom.
+    fn limits(&self) -> &[JointLimit];
+    /// Degrees of freedom.
+    fn dof(&self) -> usize {
+        self.limits().len()
+    }
+    /// The links, in the order `link_poses` fills.
+    fn links(&self) -> &[Link];
+    /// World pose of every link for joint vector `q`, written into `out` (`out.len()` equals the
+    /// number of links). Called in the hot loop: implementations must not allocate.
+    fn link_poses(&self, q: &[f64], out: &mut [Iso3]);
+    /// World pose of the tool frame (the grasp or contact centre).
+    fn tool_pose(&self, q: &[f64]) -> Iso3;
+    /// The links that make up the end effector: the only ones allowed to touch a pushed object.
+    fn tool_links(&self) -> &[usize];
+    /// Pairs of links checked against each other for self-collision.
+    fn self_collision_pairs(&self) -> &[(usize, usize)] {
+        &[]
+    }
+    /// Inverse kinematics, where the robot has it.
+    fn ik(&self) -> Option<&dyn InverseKinematics> {
+        None
+    }
+    /// Is `q` inside the joint limits?
+    fn within_limits(&self, q: &[f64], tol: f64) -> bool {
+        q.len() == self.dof() && self.limits().iter().zip(q).all(|(l, v)| l.contains(*v, tol))
+    }
+}

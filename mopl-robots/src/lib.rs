@@ -1,0 +1,1 @@
+//! mopl-robots
