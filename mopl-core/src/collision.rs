@@ -66,7 +66,14 @@ impl Shape {
             Shape::Cuboid { half_extents } => {
                 half_extents.iter().try_for_each(|h| pos("half extent", *h))
             }
-            Shape::Cylinder { radius, half_height } | Shape::Capsule { radius, half_height } => {
+            Shape::Cylinder {
+                radius,
+                half_height,
+            }
+            | Shape::Capsule {
+                radius,
+                half_height,
+            } => {
                 pos("radius", *radius)?;
                 pos("half height", *half_height)
             }
@@ -127,7 +134,10 @@ impl Shape {
                 y_to_z,
             ),
             Shape::Convex { points } => {
-                let pts: Vec<PVec3> = points.iter().map(|p| PVec3::new(p[0], p[1], p[2])).collect();
+                let pts: Vec<PVec3> = points
+                    .iter()
+                    .map(|p| PVec3::new(p[0], p[1], p[2]))
+                    .collect();
                 let hull = ConvexPolyhedron::from_convex_hull(&pts).ok_or_else(|| {
                     CoreError::Invalid("the convex shape's points are degenerate".into())
                 })?;
@@ -375,7 +385,10 @@ impl CollisionWorld {
             }
         }
         for &(a, b) in &self.self_pairs {
-            if hit((&self.links[a], &link_poses[a]), (&self.links[b], &link_poses[b])) {
+            if hit(
+                (&self.links[a], &link_poses[a]),
+                (&self.links[b], &link_poses[b]),
+            ) {
                 return Some((BodyId::Link(a), BodyId::Link(b)));
             }
         }

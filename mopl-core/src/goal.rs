@@ -134,13 +134,22 @@ impl Goal {
         mut fill_object: impl FnMut(usize) -> ObjectPose,
     ) -> Config {
         let robot = match &s.robot {
-            Some(q) => self.robot.iter().zip(q).map(|(g, v)| g.project(*v)).collect(),
+            Some(q) => self
+                .robot
+                .iter()
+                .zip(q)
+                .map(|(g, v)| g.project(*v))
+                .collect(),
             None if self.robot.iter().all(CoordGoal::is_fixed) => {
                 self.robot.iter().map(|g| g.project(0.0)).collect()
             }
             None => {
                 let q = fill_robot();
-                self.robot.iter().zip(&q).map(|(g, v)| g.project(*v)).collect()
+                self.robot
+                    .iter()
+                    .zip(&q)
+                    .map(|(g, v)| g.project(*v))
+                    .collect()
             }
         };
         let objects = self

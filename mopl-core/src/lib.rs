@@ -28,7 +28,7 @@ pub use goal::{CoordGoal, Goal, ObjectGoal};
 pub use metric::{Direction, Metric, Query, VertexView};
 pub use nn::{LinearScan, NearestIndex};
 pub use planner::{PlanContext, Planner};
-pub use primitive::{Primitive, PrimitiveKind, Propagation, PropagateCtx};
+pub use primitive::{Primitive, PrimitiveKind, PropagateCtx, Propagation};
 pub use problem::{Object, Problem, SamplingBox, Support};
 pub use robot::{IkGoal, InverseKinematics, JointLimit, Link, Orientation, Robot};
 pub use sampler::Sampler;

@@ -1,8 +1,8 @@
 //! The `Metric` trait: ρ between a tree vertex and a (possibly partial) sample, in the direction
 //! the tree grows, with an optional lower bound that nearest-neighbour indexes may prune with.
 
-use crate::space::{Config, ObjectPose, Sample};
 use crate::Iso3;
+use crate::space::{Config, ObjectPose, Sample};
 
 /// Which way the motion runs between a vertex and a query.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

@@ -1,8 +1,8 @@
 //! The nearest-neighbour index trait and the linear-scan reference every faster index must match.
 
+use crate::Iso3;
 use crate::metric::{Metric, Query, VertexView};
 use crate::space::Config;
-use crate::Iso3;
 
 /// An index over a tree's vertices. Ties are broken towards the smallest vertex id, so that all
 /// indexes return identical answers.

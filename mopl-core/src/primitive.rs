@@ -5,11 +5,11 @@ use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
+use crate::Rng;
 use crate::problem::Problem;
 use crate::robot::IkGoal;
 use crate::space::Config;
 use crate::trajectory::Segment;
-use crate::Rng;
 
 /// Transit primitives leave every object where it is; transfer primitives move one.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]

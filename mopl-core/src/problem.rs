@@ -203,7 +203,9 @@ impl Problem {
 
     /// The support an object at `p` rests on, if any.
     pub fn support_of(&self, p: &ObjectPose) -> Option<usize> {
-        self.supports.iter().position(|s| s.holds(p, self.tolerance))
+        self.supports
+            .iter()
+            .position(|s| s.holds(p, self.tolerance))
     }
 
     /// The primitive registered under `name`.

@@ -99,6 +99,11 @@ pub trait Robot: Send + Sync + Debug {
     }
     /// Is `q` inside the joint limits?
     fn within_limits(&self, q: &[f64], tol: f64) -> bool {
-        q.len() == self.dof() && self.limits().iter().zip(q).all(|(l, v)| l.contains(*v, tol))
+        q.len() == self.dof()
+            && self
+                .limits()
+                .iter()
+                .zip(q)
+                .all(|(l, v)| l.contains(*v, tol))
     }
 }

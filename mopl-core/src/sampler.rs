@@ -1,8 +1,8 @@
 //! The `Sampler` trait: random points of X for tree growth, possibly with undefined subspaces.
 
+use crate::Rng;
 use crate::problem::Problem;
 use crate::space::{ObjectPose, Sample};
-use crate::Rng;
 
 /// Draws samples of X.
 pub trait Sampler: Send + Sync {

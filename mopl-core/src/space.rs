@@ -148,11 +148,19 @@ impl Config {
     /// Interpolation into an existing buffer (no allocation on the hot path).
     pub fn lerp_into(&self, to: &Config, t: f64, out: &mut Config) {
         out.robot.clear();
-        out.robot
-            .extend(self.robot.iter().zip(&to.robot).map(|(a, b)| lerp(*a, *b, t)));
+        out.robot.extend(
+            self.robot
+                .iter()
+                .zip(&to.robot)
+                .map(|(a, b)| lerp(*a, *b, t)),
+        );
         out.objects.clear();
-        out.objects
-            .extend(self.objects.iter().zip(&to.objects).map(|(a, b)| a.lerp(b, t)));
+        out.objects.extend(
+            self.objects
+                .iter()
+                .zip(&to.objects)
+                .map(|(a, b)| a.lerp(b, t)),
+        );
     }
 
     /// The largest change of any single coordinate between two configurations; the unit in which

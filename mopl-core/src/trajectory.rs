@@ -49,7 +49,13 @@ pub struct Segment {
 
 impl Segment {
     /// A straight segment from `a` to `b`.
-    pub fn line(primitive: &str, kind: PrimitiveKind, contact: Contact, a: Config, b: Config) -> Segment {
+    pub fn line(
+        primitive: &str,
+        kind: PrimitiveKind,
+        contact: Contact,
+        a: Config,
+        b: Config,
+    ) -> Segment {
         Segment {
             primitive: primitive.to_owned(),
             kind,
@@ -86,7 +92,13 @@ impl Trajectory {
     pub fn vertex_count(&self) -> usize {
         match self.segments.len() {
             0 => 0,
-            _ => 1 + self.segments.iter().map(|s| s.waypoints.len() - 1).sum::<usize>(),
+            _ => {
+                1 + self
+                    .segments
+                    .iter()
+                    .map(|s| s.waypoints.len() - 1)
+                    .sum::<usize>()
+            }
         }
     }
 

@@ -1,1 +1,20 @@
-//! mopl-planners
+//! Planners for mopl: `Mopl`, the bidirectional multi-modal RRT of Algorithm 1 (papers/mopl.txt),
+//! its summed metric and sampler, nearest-neighbour indexes and path shortcutting.
+//!
+//! The key decision: the planner knows no primitive, robot or scenario format; it chains the
+//! problem's primitives through the empty-space planner and checks what they return against the
+//! collision world, so new primitives and robots need no change here.
+
+pub mod esp;
+pub mod extend;
+pub mod metric;
+pub mod mopl;
+pub mod nn;
+pub mod sampler;
+pub mod shortcut;
+pub mod tree;
+
+pub use metric::{SummedMetric, SummedMetricParams};
+pub use mopl::{Mopl, MoplParams, NnKind};
+
+pub use sampler::{MoplSampler, MoplSamplerParams};

@@ -1,0 +1,1 @@
+//! extend (being written).

@@ -1,0 +1,75 @@
+//! `Transit`: a straight line in the robot's joint space with every object left where it is.
+
+use mopl_core::{
+    Config, Contact, Primitive, PrimitiveKind, Problem, PropagateCtx, Propagation, Segment,
+};
+use serde::Deserialize;
+
+/// Parameters of [`Transit`] (none yet; the struct keeps scenario files forward compatible).
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TransitParams {}
+
+/// Moves the robot on a straight joint-space line; objects unchanged.
+#[derive(Debug, Clone)]
+pub struct Transit {
+    name: String,
+}
+
+impl Transit {
+    /// The primitive, registered as `name`.
+    pub fn new(name: impl Into<String>, _params: TransitParams) -> Self {
+        Transit { name: name.into() }
+    }
+
+    /// The motion from `from` to the robot configuration `q`, objects unmoved; `None` when the
+    /// robot is already there.
+    pub fn line_to(&self, from: &Config, q: &[f64]) -> Option<Segment> {
+        if from.robot.as_slice() == q {
+            return None;
+        }
+        let to = Config {
+            robot: q.to_vec(),
+            objects: from.objects.clone(),
+        };
+        Some(Segment::line(
+            &self.name,
+            PrimitiveKind::Transit,
+            Contact::Free,
+            from.clone(),
+            to,
+        ))
+    }
+}
+
+impl Default for Transit {
+    fn default() -> Self {
+        Transit::new("transit", TransitParams::default())
+    }
+}
+
+impl Primitive for Transit {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn kind(&self) -> PrimitiveKind {
+        PrimitiveKind::Transit
+    }
+
+    /// Useful when only the robot differs.
+    fn is_useful(&self, from: &Config, towards: &Config, problem: &Problem) -> bool {
+        from.robot != towards.robot
+            && from
+                .moved_objects(towards, problem.tolerance)
+                .next()
+                .is_none()
+    }
+
+    fn propagate(&self, from: &Config, towards: &Config, _ctx: &mut PropagateCtx) -> Propagation {
+        Propagation {
+            segments: self.line_to(from, &towards.robot).into_iter().collect(),
+            reached: true,
+        }
+    }
+}
