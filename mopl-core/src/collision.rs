@@ -196,6 +196,14 @@ fn parts_hit(a: &Part, a_body: &Iso3, b: &Part, b_body: &Iso3) -> bool {
     query::intersection_test(&pa, &*a.shape, &pb, &*b.shape).map_or(true, |i| i.intersecting)
 }
 
+/// The distance between two parts, each at its body's world pose (0 when they touch).
+fn parts_distance(a: &Part, a_body: &Iso3, b: &Part, b_body: &Iso3) -> f64 {
+    let pa = to_pose(&(a_body * a.local)) * a.fix;
+    let pb = to_pose(&(b_body * b.local)) * b.fix;
+    // Unsupported pairs cannot occur with the shapes above; report touching, as `parts_hit` does.
+    query::distance(&pa, &*a.shape, &pb, &*b.shape).map_or(0.0, |d| d.distance)
+}
+
 fn bodies_hit(a: &Body, a_pose: &Iso3, b: &Body, b_pose: &Iso3) -> bool {
     a.parts
         .iter()
@@ -247,6 +255,8 @@ struct Body {
 /// The collision world of one problem.
 pub struct CollisionWorld {
     obstacles: Vec<(Body, Iso3)>,
+    /// The obstacles' shapes as given, for drawing and reports (parallel to `obstacles`).
+    obstacle_shapes: Vec<Shape>,
     objects: Vec<Body>,
     links: Vec<Body>,
     self_pairs: Vec<(usize, usize)>,
@@ -272,6 +282,7 @@ impl CollisionWorld {
         obstacles: &[(String, Iso3, Shape)],
         objects: &[(String, Shape)],
     ) -> Result<CollisionWorld, CoreError> {
+        let obstacle_shapes = obstacles.iter().map(|(_, _, s)| s.clone()).collect();
         let obstacles = obstacles
             .iter()
             .map(|(n, p, s)| {
@@ -309,6 +320,7 @@ impl CollisionWorld {
             .collect::<Result<_, CoreError>>()?;
         Ok(CollisionWorld {
             obstacles,
+            obstacle_shapes,
             objects,
             links,
             self_pairs: robot.self_collision_pairs().to_vec(),
@@ -329,6 +341,14 @@ impl CollisionWorld {
     /// Number of fixed obstacles.
     pub fn obstacle_count(&self) -> usize {
         self.obstacles.len()
+    }
+
+    /// The fixed obstacles as given: name, world pose, shape (for drawing and reports).
+    pub fn obstacles(&self) -> impl Iterator<Item = (&str, &Iso3, &Shape)> {
+        self.obstacles
+            .iter()
+            .zip(&self.obstacle_shapes)
+            .map(|((b, p), s)| (b.name.as_str(), p, s))
     }
 
     /// The first pair of bodies in contact, or `None` when the configuration is free. Counts one
@@ -419,6 +439,34 @@ impl CollisionWorld {
         None
     }
 
+    /// The smallest distance between bodies `a` and `b` (0 when they touch or overlap), with the
+    /// links at `link_poses` and the objects at `objects`; infinite when either body has no
+    /// shapes. A measurement, not a freedom test, so the query counters are left alone.
+    pub fn distance(
+        &self,
+        link_poses: &[Iso3],
+        objects: &[ObjectPose],
+        a: BodyId,
+        b: BodyId,
+    ) -> f64 {
+        let (ba, pa) = self.body_at(link_poses, objects, a);
+        let (bb, pb) = self.body_at(link_poses, objects, b);
+        ba.parts
+            .iter()
+            .flat_map(|x| bb.parts.iter().map(move |y| (x, y)))
+            .map(|(x, y)| parts_distance(x, &pa, y, &pb))
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// A body and its world pose.
+    fn body_at(&self, link_poses: &[Iso3], objects: &[ObjectPose], id: BodyId) -> (&Body, Iso3) {
+        match id {
+            BodyId::Link(i) => (&self.links[i], link_poses[i]),
+            BodyId::Obstacle(i) => (&self.obstacles[i].0, self.obstacles[i].1),
+            BodyId::Object(i) => (&self.objects[i], objects[i].isometry()),
+        }
+    }
+
     /// (queries, free answers) since the world was built.
     pub fn counts(&self) -> (u64, u64) {
         (
@@ -438,5 +486,99 @@ impl CollisionWorld {
                 .collect(),
             None => Vec::new(),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::robot::{JointLimit, Link};
+    use crate::{Iso3, Vec3};
+
+    /// A ball of radius 0.1 whose centre is the joint vector (x, y, z).
+    #[derive(Debug)]
+    struct Ball3 {
+        limits: Vec<JointLimit>,
+        links: Vec<Link>,
+    }
+
+    impl Ball3 {
+        fn new() -> Ball3 {
+            Ball3 {
+                limits: vec![
+                    JointLimit {
+                        min: -5.0,
+                        max: 5.0
+                    };
+                    3
+                ],
+                links: vec![Link {
+                    name: "ball".into(),
+                    shapes: vec![(Iso3::identity(), Shape::Sphere { radius: 0.1 })],
+                }],
+            }
+        }
+    }
+
+    impl Robot for Ball3 {
+        fn name(&self) -> &str {
+            "ball3"
+        }
+        fn limits(&self) -> &[JointLimit] {
+            &self.limits
+        }
+        fn links(&self) -> &[Link] {
+            &self.links
+        }
+        fn link_poses(&self, q: &[f64], out: &mut [Iso3]) {
+            out[0] = Iso3::translation(q[0], q[1], q[2]);
+        }
+        fn tool_pose(&self, q: &[f64]) -> Iso3 {
+            Iso3::translation(q[0], q[1], q[2])
+        }
+        fn tool_links(&self) -> &[usize] {
+            &[0]
+        }
+    }
+
+    #[test]
+    fn distance_measures_upright_cylinders_and_boxes() {
+        let robot = Ball3::new();
+        let cylinder = Shape::Cylinder {
+            radius: 0.2,
+            half_height: 0.25,
+        };
+        let wall = Shape::Cuboid {
+            half_extents: [0.5, 0.1, 0.5],
+        };
+        let world = CollisionWorld::new(
+            &robot,
+            &[(
+                "wall".into(),
+                Iso3::new(Vec3::new(0.0, 2.0, 0.0), Vec3::zeros()),
+                wall,
+            )],
+            &[("can".into(), cylinder)],
+        )
+        .unwrap();
+        let can = [ObjectPose::new(0.0, 0.0, 0.0, 0.3)];
+        let d = |q: [f64; 3], b: BodyId| {
+            world.distance(&[robot.tool_pose(&q)], &can, BodyId::Link(0), b)
+        };
+        let can_id = BodyId::Object(0);
+        // Beside the can: 0.5 − 0.2 − 0.1. A cylinder left lying along parry's y axis would
+        // give 0.5 − 0.25 − 0.1 here.
+        assert!((d([0.0, 0.5, 0.0], can_id) - 0.2).abs() < 1e-9);
+        // Above it: 0.65 − 0.25 − 0.1 (lying along y, the top would be at 0.2).
+        assert!((d([0.0, 0.0, 0.65], can_id) - 0.3).abs() < 1e-9);
+        // Overlapping bodies are at distance 0.
+        assert_eq!(d([0.1, 0.0, 0.0], can_id), 0.0);
+        // The wall's near face is at y = 1.9.
+        assert!((d([0.0, 1.5, 0.0], BodyId::Obstacle(0)) - 0.3).abs() < 1e-9);
+        // Symmetric, and uncounted.
+        let q = [0.0, 0.5, 0.0];
+        let ba = world.distance(&[robot.tool_pose(&q)], &can, can_id, BodyId::Link(0));
+        assert!((ba - 0.2).abs() < 1e-9);
+        assert_eq!(world.counts(), (0, 0));
     }
 }

@@ -3,6 +3,9 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::Rng;
+use crate::problem::Problem;
+use crate::sampler::Sampler;
 use crate::space::{Config, ObjectPose, Sample, angle_diff};
 
 /// What the goal asks of one coordinate.
@@ -126,12 +129,13 @@ impl Goal {
     }
 
     /// PROJ SAMP: the goal configuration nearest to the sample. Subspaces undefined in the sample
-    /// and not fixed by the goal are filled by `fill_robot` / `fill_object` (random draws).
+    /// and not fixed by the goal are drawn from `sampler`.
     pub fn project(
         &self,
         s: &Sample,
-        mut fill_robot: impl FnMut() -> Vec<f64>,
-        mut fill_object: impl FnMut(usize) -> ObjectPose,
+        sampler: &dyn Sampler,
+        problem: &Problem,
+        rng: &mut Rng,
     ) -> Config {
         let robot = match &s.robot {
             Some(q) => self
@@ -144,7 +148,7 @@ impl Goal {
                 self.robot.iter().map(|g| g.project(0.0)).collect()
             }
             None => {
-                let q = fill_robot();
+                let q = sampler.robot(problem, rng);
                 self.robot
                     .iter()
                     .zip(&q)
@@ -159,7 +163,7 @@ impl Goal {
             .enumerate()
             .map(|(i, (g, o))| match o {
                 Some(p) => g.project(p),
-                None => g.project(&fill_object(i)),
+                None => g.project(&sampler.object_pose(problem, i, rng)),
             })
             .collect();
         Config { robot, objects }
@@ -171,22 +175,18 @@ mod tests {
     use super::*;
 
     #[test]
-    fn projection_lands_in_goal() {
-        let g = Goal {
-            robot: vec![CoordGoal::Fixed(0.0), CoordGoal::Range(-1.0, 1.0)],
-            objects: vec![ObjectGoal::at(1.0, 2.0, 0.5), ObjectGoal::FREE],
-            tolerance: 1e-6,
+    fn coordinate_projection_lands_in_goal() {
+        let g = ObjectGoal {
+            coords: [
+                CoordGoal::Fixed(1.0),
+                CoordGoal::Range(-1.0, 1.0),
+                CoordGoal::Free,
+                CoordGoal::Free,
+            ],
         };
-        let mut s = Sample::undefined(2);
-        s.robot = Some(vec![3.0, 3.0]);
-        let c = g.project(
-            &s,
-            || vec![0.0, 0.0],
-            |_| ObjectPose::new(-1.0, -1.0, 0.5, 0.0),
-        );
-        assert!(g.contains(&c));
-        assert_eq!(c.robot, vec![0.0, 1.0]);
-        assert_eq!(c.objects[1].x, -1.0);
+        let p = g.project(&ObjectPose::new(3.0, 3.0, 0.5, 0.2));
+        assert!(g.accepts(&p, 1e-12));
+        assert_eq!((p.x, p.y, p.z, p.yaw), (1.0, 1.0, 0.5, 0.2));
     }
 
     #[test]

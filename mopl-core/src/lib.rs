@@ -36,6 +36,7 @@ pub use space::{Config, ObjectPose, Sample, Space};
 pub use stats::{Outcome, OutcomeKind, PlanStats, Stopwatch};
 pub use termination::Termination;
 pub use trajectory::{Contact, Segment, Trajectory};
+pub use validate::{Report, ValidationOptions, Violation, ViolationKind, validate};
 
 /// The random generator every planner and plugin draws from: seeded, portable, reproducible.
 pub type Rng = rand_chacha::ChaCha8Rng;

@@ -47,4 +47,11 @@ pub trait Metric: Send + Sync {
         let _ = (objects, q);
         0.0
     }
+
+    /// A factor β ≥ 0 such that, whenever the query's tool pose is defined,
+    /// `distance(v, q) ≥ β · ‖tool(v) − tool(q)‖` (positions) for every vertex. Indexes over tool
+    /// positions prune with it. 0, the default, disables that pruning.
+    fn tool_lower_bound_factor(&self) -> f64 {
+        0.0
+    }
 }

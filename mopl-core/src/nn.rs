@@ -7,8 +7,8 @@ use crate::space::Config;
 /// An index over a tree's vertices. Ties are broken towards the smallest vertex id, so that all
 /// indexes return identical answers.
 pub trait NearestIndex: Send {
-    /// Registers vertex `id` (ids are dense and increasing).
-    fn insert(&mut self, id: usize, config: &Config);
+    /// Registers vertex `id` (ids are dense and increasing) with its tool pose.
+    fn insert(&mut self, id: usize, config: &Config, tool: &Iso3);
     /// The vertex nearest to `q` under `metric` and its distance; `None` when empty.
     fn nearest(
         &self,
@@ -32,7 +32,7 @@ pub struct LinearScan {
 }
 
 impl NearestIndex for LinearScan {
-    fn insert(&mut self, id: usize, _config: &Config) {
+    fn insert(&mut self, id: usize, _config: &Config, _tool: &Iso3) {
         self.ids.push(id);
     }
 

@@ -69,9 +69,14 @@ impl ObjectPose {
             .max(angle_diff(self.yaw, other.yaw).abs())
     }
 
-    /// True when every coordinate differs by at most `eps`.
+    /// True when every coordinate differs by at most `eps`. On the nearest-neighbour hot path:
+    /// exits at the first differing coordinate and wraps the yaw only when it must.
+    #[inline]
     pub fn approx_eq(&self, other: &ObjectPose, eps: f64) -> bool {
-        self.max_delta(other) <= eps
+        (self.x - other.x).abs() <= eps
+            && (self.y - other.y).abs() <= eps
+            && (self.z - other.z).abs() <= eps
+            && ((self.yaw - other.yaw).abs() <= eps || angle_diff(self.yaw, other.yaw).abs() <= eps)
     }
 
     /// Linear interpolation; `t = 0` gives `self` and `t = 1` gives `to`, bit for bit.
