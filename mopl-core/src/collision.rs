@@ -3,6 +3,7 @@
 //!
 //! parry 0.31 speaks glam types; the conversion from nalgebra happens once per body pose here.
 
+use std::ops::ControlFlow;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use parry3d_f64::math::{Pose3, Rot3, Vec3 as PVec3};
@@ -378,6 +379,27 @@ impl CollisionWorld {
         objects: &[ObjectPose],
         scope: CheckScope,
     ) -> Option<(BodyId, BodyId)> {
+        let mut hit = None;
+        self.each_pair(link_poses, objects, scope, |a, pa, b, pb| {
+            if bodies_hit(a.1, &pa, b.1, &pb) {
+                hit = Some((a.0, b.0));
+                ControlFlow::Break(())
+            } else {
+                ControlFlow::Continue(())
+            }
+        });
+        hit
+    }
+
+    /// Visits every pair of bodies the scope asks to test: links against obstacles and objects,
+    /// the robot's self-collision pairs, moving objects against obstacles and other objects.
+    fn each_pair<'w>(
+        &'w self,
+        link_poses: &[Iso3],
+        objects: &[ObjectPose],
+        scope: CheckScope,
+        mut f: impl FnMut((BodyId, &'w Body), Iso3, (BodyId, &'w Body), Iso3) -> ControlFlow<()>,
+    ) {
         // Object poses are few; a fixed buffer avoids allocating on the hot path.
         let mut buf = [Iso3::identity(); 16];
         let heap: Vec<Iso3>;
@@ -390,27 +412,29 @@ impl CollisionWorld {
             heap = objects.iter().map(ObjectPose::isometry).collect();
             &heap
         };
-        let hit = |a: (&Body, &Iso3), b: (&Body, &Iso3)| bodies_hit(a.0, a.1, b.0, b.1);
-        for (l, (link, lp)) in self.links.iter().zip(link_poses).enumerate() {
-            let lid = BodyId::Link(l);
-            for (o, (ob, op)) in self.obstacles.iter().enumerate() {
-                if !scope.allows(lid, BodyId::Obstacle(o)) && hit((link, lp), (ob, op)) {
-                    return Some((lid, BodyId::Obstacle(o)));
+        macro_rules! visit {
+            ($a:expr, $pa:expr, $b:expr, $pb:expr) => {
+                if !scope.allows($a.0, $b.0) && f($a, $pa, $b, $pb).is_break() {
+                    return;
                 }
+            };
+        }
+        for (l, (link, lp)) in self.links.iter().zip(link_poses).enumerate() {
+            let me = (BodyId::Link(l), link);
+            for (o, (ob, op)) in self.obstacles.iter().enumerate() {
+                visit!(me, *lp, (BodyId::Obstacle(o), ob), *op);
             }
             for (o, (ob, op)) in self.objects.iter().zip(object_poses).enumerate() {
-                if !scope.allows(lid, BodyId::Object(o)) && hit((link, lp), (ob, op)) {
-                    return Some((lid, BodyId::Object(o)));
-                }
+                visit!(me, *lp, (BodyId::Object(o), ob), *op);
             }
         }
         for &(a, b) in &self.self_pairs {
-            if hit(
-                (&self.links[a], &link_poses[a]),
-                (&self.links[b], &link_poses[b]),
-            ) {
-                return Some((BodyId::Link(a), BodyId::Link(b)));
-            }
+            visit!(
+                (BodyId::Link(a), &self.links[a]),
+                link_poses[a],
+                (BodyId::Link(b), &self.links[b]),
+                link_poses[b]
+            );
         }
         let all: Vec<usize>;
         let moving = match scope.moving_objects {
@@ -421,22 +445,55 @@ impl CollisionWorld {
             }
         };
         for &i in moving {
-            let me = (&self.objects[i], &object_poses[i]);
-            let id = BodyId::Object(i);
+            let me = (BodyId::Object(i), &self.objects[i]);
             for (o, (ob, op)) in self.obstacles.iter().enumerate() {
-                if !scope.allows(id, BodyId::Obstacle(o)) && hit(me, (ob, op)) {
-                    return Some((id, BodyId::Obstacle(o)));
-                }
+                visit!(me, object_poses[i], (BodyId::Obstacle(o), ob), *op);
             }
             for (o, (ob, op)) in self.objects.iter().zip(object_poses).enumerate() {
                 // With every object moving, test each unordered pair once.
                 let skip = o == i || (scope.moving_objects.is_none() && o < i);
-                if !skip && !scope.allows(id, BodyId::Object(o)) && hit(me, (ob, op)) {
-                    return Some((id, BodyId::Object(o)));
+                if !skip {
+                    visit!(me, object_poses[i], (BodyId::Object(o), ob), *op);
                 }
             }
         }
-        None
+    }
+
+    /// The clearance of a configuration: the smallest distance between any two bodies the scope
+    /// tests, capped at `cap` (pairs whose bounding spheres are farther apart than `cap` are not
+    /// measured). 0 means contact. Counts one query, and one free answer when positive.
+    ///
+    /// Planners use it for continuous checking: if no point of any body moves more than `L`
+    /// between two configurations with clearances `c_a` and `c_b`, and `c_a + c_b > L`, the
+    /// straight motion between them is free.
+    pub fn clearance(
+        &self,
+        link_poses: &[Iso3],
+        objects: &[ObjectPose],
+        scope: CheckScope,
+        cap: f64,
+    ) -> f64 {
+        self.queries.fetch_add(1, Ordering::Relaxed);
+        let mut best = cap;
+        self.each_pair(link_poses, objects, scope, |a, pa, b, pb| {
+            for x in &a.1.parts {
+                for y in &b.1.parts {
+                    let gap = (pa * x.centre - pb * y.centre).norm() - x.radius - y.radius;
+                    if gap < best {
+                        best = best.min(parts_distance(x, &pa, y, &pb));
+                        if best <= 0.0 {
+                            return ControlFlow::Break(());
+                        }
+                    }
+                }
+            }
+            ControlFlow::Continue(())
+        });
+        let best = best.max(0.0);
+        if best > 0.0 {
+            self.free.fetch_add(1, Ordering::Relaxed);
+        }
+        best
     }
 
     /// The smallest distance between bodies `a` and `b` (0 when they touch or overlap), with the
@@ -538,6 +595,9 @@ mod tests {
         }
         fn tool_links(&self) -> &[usize] {
             &[0]
+        }
+        fn max_displacement(&self, a: &[f64], b: &[f64]) -> f64 {
+            crate::space::joint_distance(a, b)
         }
     }
 

@@ -89,6 +89,10 @@ pub trait Robot: Send + Sync + Debug {
     fn tool_pose(&self, q: &[f64]) -> Iso3;
     /// The links that make up the end effector: the only ones allowed to touch a pushed object.
     fn tool_links(&self) -> &[usize];
+    /// An upper bound on how far any point of any link travels along the straight joint-space
+    /// motion from `a` to `b`. Continuous collision checking rests on it, so it must never be
+    /// an underestimate.
+    fn max_displacement(&self, a: &[f64], b: &[f64]) -> f64;
     /// Pairs of links checked against each other for self-collision.
     fn self_collision_pairs(&self) -> &[(usize, usize)] {
         &[]

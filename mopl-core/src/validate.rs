@@ -782,6 +782,9 @@ mod tests {
         fn tool_links(&self) -> &[usize] {
             &[0]
         }
+        fn max_displacement(&self, a: &[f64], b: &[f64]) -> f64 {
+            crate::space::joint_distance(a, b)
+        }
     }
 
     /// The ball at (−1, 0); a wall at (−1, 1); a can (r 0.2) at the origin that must go to

@@ -1,1 +1,70 @@
-//! esp (being written).
+//! The empty-space planner: chains propagate steps of randomly ordered useful primitives from one
+//! configuration towards another, ignoring obstacles; stops early when no primitive progresses.
+
+use mopl_core::{Config, Primitive, Problem, PropagateCtx, Segment};
+use rand::seq::SliceRandom;
+
+/// What the ESP produced.
+#[derive(Debug, Default)]
+pub struct EspResult {
+    /// The chained motion (possibly empty).
+    pub segments: Vec<Segment>,
+    /// True when the end satisfies the target.
+    pub reached: bool,
+}
+
+/// Is `c` at the target? With `robot_free`, the robot may be anywhere.
+pub fn at_target(c: &Config, target: &Config, robot_free: bool, tol: f64) -> bool {
+    (robot_free || c.robot == target.robot)
+        && c.objects
+            .iter()
+            .zip(&target.objects)
+            .all(|(a, b)| a.approx_eq(b, tol))
+}
+
+/// Plans from `from` towards `target` with the problem's primitives. With `robot_free`, the
+/// target's robot configuration does not matter (the sample left it undefined), so no final
+/// transit is made.
+pub fn plan(
+    problem: &Problem,
+    from: &Config,
+    target: &Config,
+    robot_free: bool,
+    max_chain: usize,
+    ctx: &mut PropagateCtx,
+) -> EspResult {
+    let tol = problem.tolerance;
+    let mut cur = from.clone();
+    let mut out = EspResult::default();
+    let mut useful: Vec<&dyn Primitive> = Vec::with_capacity(problem.primitives.len());
+    for _ in 0..max_chain {
+        if at_target(&cur, target, robot_free, tol) {
+            break;
+        }
+        useful.clear();
+        useful.extend(
+            problem
+                .primitives
+                .iter()
+                .map(|p| &**p)
+                .filter(|p| p.is_useful(&cur, target, problem))
+                .filter(|p| !(robot_free && p.kind() == mopl_core::PrimitiveKind::Transit)),
+        );
+        useful.shuffle(ctx.rng);
+        let mut progressed = false;
+        for p in &useful {
+            let prop = p.propagate(&cur, target, ctx);
+            if let Some(last) = prop.segments.last() {
+                cur = last.end().clone();
+                out.segments.extend(prop.segments);
+                progressed = true;
+                break;
+            }
+        }
+        if !progressed {
+            break;
+        }
+    }
+    out.reached = at_target(&cur, target, robot_free, tol);
+    out
+}

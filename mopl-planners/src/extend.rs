@@ -1,1 +1,278 @@
-//! extend (being written).
+//! EXTEND: checks the empty-space planner's motion against the collision world at the problem's
+//! resolution, truncates it at the first collision, and adds vertices along what is kept —
+//! from the tree vertex forwards (forward tree) or backwards in time (backward tree).
+
+use mopl_core::collision::{BodyId, CheckScope, CollisionWorld};
+use mopl_core::metric::Direction;
+use mopl_core::{Config, Contact, Iso3, Problem, Segment};
+
+use crate::tree::{Edge, Tree};
+
+/// Continuous collision checking: configurations are measured by their clearance, and the
+/// motion between two of them counts as free only when the clearances add up to more than any
+/// body point can travel between them (bisecting where they do not). So nothing can collide
+/// between two checks — the validator's finer re-check then finds nothing the planner missed.
+pub struct Checker<'a> {
+    problem: &'a Problem,
+    links: Vec<Iso3>,
+    object_reach: Vec<f64>,
+}
+
+/// The collision scope of one contact state, computed once per segment.
+pub struct Scope {
+    allowed: Vec<(BodyId, BodyId)>,
+    moving: Vec<usize>,
+}
+
+/// Bisections allowed inside one resolution step before a tight passage counts as blocked.
+const MAX_DEPTH: u32 = 10;
+
+impl<'a> Checker<'a> {
+    /// A checker for `problem`.
+    pub fn new(problem: &'a Problem) -> Self {
+        Checker {
+            problem,
+            links: vec![Iso3::identity(); problem.robot.links().len()],
+            object_reach: problem
+                .objects
+                .iter()
+                .map(|o| o.shape.bounding_radius())
+                .collect(),
+        }
+    }
+
+    /// The scope of a contact: the object in contact may touch the tool and is the only one
+    /// that moves, so only it is tested against obstacles and other objects.
+    pub fn scope(&self, contact: &Contact) -> Scope {
+        Scope {
+            allowed: CollisionWorld::allowed_pairs(&*self.problem.robot, contact),
+            moving: contact.object().into_iter().collect(),
+        }
+    }
+
+    fn check_scope<'s>(scope: &'s Scope) -> CheckScope<'s> {
+        CheckScope {
+            moving_objects: Some(&scope.moving),
+            allowed: &scope.allowed,
+        }
+    }
+
+    /// Clearance of `c` under `scope`, capped at `cap`; 0 means contact.
+    pub fn clearance(&mut self, c: &Config, scope: &Scope, cap: f64) -> f64 {
+        self.problem.robot.link_poses(&c.robot, &mut self.links);
+        self.problem
+            .world
+            .clearance(&self.links, &c.objects, Self::check_scope(scope), cap)
+    }
+
+    /// Is `c` free with every body tested against every other?
+    pub fn free_all(&mut self, c: &Config) -> bool {
+        self.problem.robot.link_poses(&c.robot, &mut self.links);
+        self.problem
+            .world
+            .is_free(&self.links, &c.objects, CheckScope::ALL)
+    }
+
+    /// How far two bodies tested under `scope` can approach each other along the straight
+    /// motion from `a` to `b`.
+    pub fn displacement(&self, a: &Config, b: &Config, scope: &Scope) -> f64 {
+        let robot = self.problem.robot.max_displacement(&a.robot, &b.robot);
+        let objects = scope
+            .moving
+            .iter()
+            .map(|&i| {
+                let (p, q) = (&a.objects[i], &b.objects[i]);
+                p.distance(q)
+                    + self.object_reach[i] * mopl_core::space::angle_diff(q.yaw, p.yaw).abs()
+            })
+            .fold(0.0, f64::max);
+        let self_pairs = !self.problem.robot.self_collision_pairs().is_empty();
+        (robot + objects).max(if self_pairs { 2.0 * robot } else { 0.0 })
+    }
+
+    /// Is the straight motion from `a` (clearance `ca`) to `b` free? `b`'s clearance if so.
+    pub fn step(&mut self, a: &Config, ca: f64, b: &Config, scope: &Scope) -> Option<f64> {
+        let l = self.displacement(a, b, scope);
+        let cb = self.clearance(b, scope, l.max(f64::MIN_POSITIVE));
+        (cb > 0.0 && self.interval(a, ca, b, cb, scope, l, MAX_DEPTH)).then_some(cb)
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn interval(
+        &mut self,
+        a: &Config,
+        ca: f64,
+        b: &Config,
+        cb: f64,
+        scope: &Scope,
+        l: f64,
+        depth: u32,
+    ) -> bool {
+        if ca + cb > l {
+            return true;
+        }
+        if depth == 0 {
+            return false;
+        }
+        let m = a.lerp(b, 0.5);
+        let lm = self
+            .displacement(a, &m, scope)
+            .max(self.displacement(&m, b, scope));
+        let cm = self.clearance(&m, scope, l);
+        cm > 0.0
+            && self.interval(a, ca, &m, cm, scope, lm, depth - 1)
+            && self.interval(&m, cm, b, cb, scope, lm, depth - 1)
+    }
+
+    /// Is the straight motion from `a` to `b` free under `scope` (end points included)?
+    pub fn line_free(&mut self, a: &Config, b: &Config, scope: &Scope) -> bool {
+        let n = steps(a, b, self.problem.resolution);
+        let cap = 2.0 * self.displacement(a, b, scope) / n as f64;
+        let mut ca = self.clearance(a, scope, cap);
+        if ca <= 0.0 {
+            return false;
+        }
+        let mut prev = a.clone();
+        let mut c = a.clone();
+        for k in 1..=n {
+            a.lerp_into(b, k as f64 / n as f64, &mut c);
+            match self.step(&prev, ca, &c, scope) {
+                Some(cc) => ca = cc,
+                None => return false,
+            }
+            std::mem::swap(&mut prev, &mut c);
+        }
+        true
+    }
+}
+
+/// Number of checks so that no coordinate moves more than `resolution` between two of them.
+pub fn steps(a: &Config, b: &Config, resolution: f64) -> usize {
+    ((a.max_delta(b) / resolution).ceil() as usize).max(1)
+}
+
+/// What an extension added.
+#[derive(Debug, Clone, Default)]
+pub struct Extension {
+    /// Vertices added, in the order they were added.
+    pub added: Vec<usize>,
+    /// True when the whole motion was free (nothing truncated).
+    pub complete: bool,
+}
+
+/// Places vertices along checked motion and keeps the origin counter of ESP segments.
+pub struct Extender<'a> {
+    /// Collision checks.
+    pub checker: Checker<'a>,
+    /// Distance between vertices along a motion.
+    pub extend_step: f64,
+    next_origin: u64,
+}
+
+impl<'a> Extender<'a> {
+    /// An extender for `problem`.
+    pub fn new(problem: &'a Problem, extend_step: f64) -> Self {
+        Extender {
+            checker: Checker::new(problem),
+            extend_step,
+            next_origin: 0,
+        }
+    }
+
+    /// Adds `segments` (motion in empty space) to `tree` at vertex `at`: starting there for a
+    /// forward tree, ending there for a backward tree. Checking always starts at the tree, so
+    /// what is kept is connected to it.
+    pub fn extend(&mut self, tree: &mut Tree, at: usize, segments: &[Segment]) -> Extension {
+        // Each piece as (segment, where checking starts, where it ends).
+        let pieces: Vec<(usize, &Config, &Config)> = match tree.direction {
+            Direction::Forward => segments
+                .iter()
+                .enumerate()
+                .flat_map(|(i, s)| s.waypoints.windows(2).map(move |w| (i, &w[0], &w[1])))
+                .collect(),
+            Direction::Backward => segments
+                .iter()
+                .enumerate()
+                .rev()
+                .flat_map(|(i, s)| s.waypoints.windows(2).rev().map(move |w| (i, &w[1], &w[0])))
+                .collect(),
+        };
+        let resolution = self.checker.problem.resolution;
+        let mut ext = Extension::default();
+        let mut last = at;
+        let mut current: Option<(usize, u64, Scope)> = None;
+        let mut clear = 0.0;
+        for (i, from, to) in pieces {
+            let seg = &segments[i];
+            let n = steps(from, to, resolution);
+            if current.as_ref().is_none_or(|c| c.0 != i) {
+                // A new contact state: the start's clearance under its scope.
+                let scope = self.checker.scope(&seg.contact);
+                let cap = 2.0 * self.checker.displacement(from, to, &scope) / n as f64;
+                clear = self.checker.clearance(from, &scope, cap);
+                current = Some((i, self.origin(), scope));
+            }
+            let (_, origin, scope) = current.as_ref().expect("set above");
+            let origin = *origin;
+            if clear <= 0.0 {
+                return ext;
+            }
+            let piece = from.max_delta(to) / n as f64;
+            let mut since = 0.0;
+            let mut prev = from.clone();
+            let mut c = from.clone();
+            for k in 1..=n {
+                from.lerp_into(to, k as f64 / n as f64, &mut c);
+                match self.checker.step(&prev, clear, &c, scope) {
+                    Some(cc) => clear = cc,
+                    None => {
+                        if prev != tree.configs[last] {
+                            self.add(tree, last, prev, seg, origin, &mut ext);
+                        }
+                        return ext;
+                    }
+                }
+                since += piece;
+                if since >= self.extend_step - 1e-12 || k == n {
+                    last = self.add(tree, last, c.clone(), seg, origin, &mut ext);
+                    since = 0.0;
+                }
+                std::mem::swap(&mut prev, &mut c);
+            }
+        }
+        ext.complete = true;
+        ext
+    }
+
+    fn origin(&mut self) -> u64 {
+        self.next_origin += 1;
+        self.next_origin
+    }
+
+    /// Adds `c` as a child of `parent`, the edge's motion forward in time.
+    fn add(
+        &mut self,
+        tree: &mut Tree,
+        parent: usize,
+        c: Config,
+        seg: &Segment,
+        origin: u64,
+        ext: &mut Extension,
+    ) -> usize {
+        let p = tree.configs[parent].clone();
+        let (a, b) = match tree.direction {
+            Direction::Forward => (p, c.clone()),
+            Direction::Backward => (c.clone(), p),
+        };
+        let piece = Segment {
+            primitive: seg.primitive.clone(),
+            kind: seg.kind,
+            contact: seg.contact,
+            waypoints: vec![a, b],
+        };
+        let tool = self.checker.problem.robot.tool_pose(&c.robot);
+        let id = tree.add(c, tool, Some(parent), Some(Edge { piece, origin }));
+        ext.added.push(id);
+        id
+    }
+}

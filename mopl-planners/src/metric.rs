@@ -76,15 +76,295 @@ impl SummedMetric {
     }
 }
 
+impl SummedMetric {
+    /// The robot term: weighted joint, tool position and tool orientation distances.
+    fn robot_term(&self, qa: &[f64], ta: &Iso3, qb: &[f64], tb: &Iso3) -> f64 {
+        let mut d = 0.0;
+        if self.p.joint_weight > 0.0 {
+            d += self.p.joint_weight * mopl_core::space::joint_distance(qa, qb);
+        }
+        if self.p.position_weight > 0.0 {
+            d += self.p.position_weight * (ta.translation.vector - tb.translation.vector).norm();
+        }
+        if self.p.orientation_weight > 0.0 {
+            let dot = ta.rotation.coords.dot(&tb.rotation.coords).abs().min(1.0);
+            d += self.p.orientation_weight * (1.0 - dot);
+        }
+        d
+    }
+
+    /// Moved objects as (from, to) pose pairs, in the direction of motion.
+    fn moves<'a>(
+        &self,
+        vertex: &'a [ObjectPose],
+        sample: &'a [Option<ObjectPose>],
+        dir: Direction,
+    ) -> impl Iterator<Item = (ObjectPose, ObjectPose)> + 'a {
+        let tol = self.p.same_pose_tolerance;
+        vertex.iter().zip(sample).filter_map(move |(v, s)| match s {
+            Some(s) if !v.approx_eq(s, tol) => Some(match dir {
+                Direction::Forward => (*v, *s),
+                Direction::Backward => (*s, *v),
+            }),
+            _ => None,
+        })
+    }
+}
+
+/// Objects the tour orders exactly; scenes have a handful.
+const TOUR_CAPACITY: usize = 32;
+
 impl Metric for SummedMetric {
     fn name(&self) -> &str {
         &self.name
     }
 
     fn distance(&self, v: VertexView, q: &Query) -> f64 {
-        // Placeholder while the metric is written.
-        let _ = (v, q, Direction::Forward, Iso3::identity(), Vec3::zeros());
-        let _: Option<ObjectPose> = None;
-        0.0
+        let s = &q.sample;
+        let tol = self.p.same_pose_tolerance;
+        // First pass: which objects move (indices only, so the common "nothing moves" case
+        // costs a few comparisons).
+        let mut moved = [0u16; TOUR_CAPACITY];
+        let mut n = 0;
+        let mut rest = 0.0;
+        for (i, (vo, so)) in v.config.objects.iter().zip(&s.objects).enumerate() {
+            if let Some(so) = so {
+                if !vo.approx_eq(so, tol) {
+                    if n < TOUR_CAPACITY {
+                        moved[n] = i as u16;
+                        n += 1;
+                    } else {
+                        // Beyond the buffer: cost without the travel term (a fair estimate).
+                        rest += self.p.moving_object_penalty
+                            + self.p.move_to_object_penalty
+                            + vo.distance(so);
+                    }
+                }
+            }
+        }
+        if n == 0 && rest == 0.0 {
+            return match (&s.robot, &q.tool) {
+                (Some(qs), Some(ts)) => self.robot_term(&v.config.robot, v.tool, qs, ts),
+                _ => 0.0,
+            };
+        }
+        let pair = |i: u16| {
+            let (vo, so) = (
+                v.config.objects[i as usize],
+                s.objects[i as usize].unwrap_or(v.config.objects[i as usize]),
+            );
+            match q.direction {
+                Direction::Forward => (vo, so),
+                Direction::Backward => (so, vo),
+            }
+        };
+        let (start_tool, end_tool) = match q.direction {
+            Direction::Forward => (Some(v.tool), q.tool.as_ref()),
+            Direction::Backward => (q.tool.as_ref(), Some(v.tool)),
+        };
+        // The ESP's tour: from the tool to the nearest object still to move, push it to its
+        // target, continue from there; finally travel to the target robot pose.
+        let mut cost = rest;
+        let mut cur: Option<Vec3> = start_tool.map(|t| t.translation.vector);
+        let todo = &mut moved[..n];
+        for k in 0..todo.len() {
+            if let Some(c) = cur {
+                let mut pick = k;
+                let mut best = f64::INFINITY;
+                for (m, &i) in todo.iter().enumerate().skip(k) {
+                    let d = (pair(i).0.position().coords - c).norm_squared();
+                    if d < best {
+                        best = d;
+                        pick = m;
+                    }
+                }
+                todo.swap(k, pick);
+            }
+            let (a, b) = pair(todo[k]);
+            let travel = cur.map_or(0.0, |c| (a.position().coords - c).norm());
+            cost += self.p.move_to_object_penalty
+                + self.p.move_to_object_factor * travel
+                + self.p.moving_object_penalty
+                + a.distance(&b);
+            cur = Some(b.position().coords);
+        }
+        if let (Some(c), Some(t)) = (cur, end_tool) {
+            cost += self.p.move_to_object_factor * (t.translation.vector - c).norm();
+        }
+        cost
+    }
+
+    /// With no object to move, the robot term is at least `position_weight · ‖Δp‖`; with
+    /// objects to move, the tour from one tool pose to the other is a chain of legs weighted 1
+    /// (pushes) or `move_to_object_factor` (travel), so by the triangle inequality it is at
+    /// least the smaller weight times ‖Δp‖.
+    fn tool_lower_bound_factor(&self) -> f64 {
+        self.p
+            .position_weight
+            .min(1.0)
+            .min(self.p.move_to_object_factor)
+    }
+
+    fn objects_lower_bound(&self, objects: &[ObjectPose], q: &Query) -> f64 {
+        self.moves(objects, &q.sample.objects, q.direction)
+            .map(|(a, b)| {
+                self.p.moving_object_penalty + self.p.move_to_object_penalty + a.distance(&b)
+            })
+            .sum()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use mopl_core::{Config, Sample};
+    use proptest::prelude::*;
+
+    fn metric() -> SummedMetric {
+        SummedMetric::new(
+            "summed",
+            SummedMetricParams {
+                joint_weight: 1.0,
+                position_weight: 0.5,
+                orientation_weight: 0.0,
+                ..Default::default()
+            },
+        )
+        .unwrap()
+    }
+
+    fn tool(q: &[f64]) -> Iso3 {
+        Iso3::translation(q[0], q[1], 0.5)
+    }
+
+    fn config() -> impl Strategy<Value = Config> {
+        (
+            prop::collection::vec(-2.5..2.5_f64, 2),
+            prop::collection::vec((-2.5..2.5_f64, -2.5..2.5_f64), 3),
+        )
+            .prop_map(|(robot, objs)| Config {
+                robot,
+                objects: objs
+                    .into_iter()
+                    .map(|(x, y)| ObjectPose::new(x, y, 0.5, 0.0))
+                    .collect(),
+            })
+    }
+
+    fn query(c: &Config, direction: Direction) -> Query {
+        Query {
+            sample: Sample::full(c),
+            tool: Some(tool(&c.robot)),
+            direction,
+        }
+    }
+
+    fn d(m: &SummedMetric, a: &Config, b: &Config, dir: Direction) -> f64 {
+        let t = tool(&a.robot);
+        m.distance(
+            VertexView {
+                config: a,
+                tool: &t,
+            },
+            &query(b, dir),
+        )
+    }
+
+    proptest! {
+        #[test]
+        fn non_negative_and_zero_on_identity(a in config(), b in config()) {
+            let m = metric();
+            prop_assert!(d(&m, &a, &b, Direction::Forward) >= 0.0);
+            prop_assert!(d(&m, &a, &b, Direction::Backward) >= 0.0);
+            prop_assert_eq!(d(&m, &a, &a, Direction::Forward), 0.0);
+            prop_assert_eq!(d(&m, &a, &a, Direction::Backward), 0.0);
+        }
+
+        #[test]
+        fn symmetric_when_no_object_moves(a in config(), q in prop::collection::vec(-2.5..2.5_f64, 2)) {
+            let m = metric();
+            let b = Config { robot: q, objects: a.objects.clone() };
+            let ab = d(&m, &a, &b, Direction::Forward);
+            let ba = d(&m, &b, &a, Direction::Forward);
+            prop_assert!((ab - ba).abs() < 1e-12);
+        }
+
+        #[test]
+        fn directions_mirror_each_other(a in config(), b in config()) {
+            // ρ(a → b) seen from a forward tree equals ρ(a → b) seen from b in a backward tree.
+            let m = metric();
+            let fwd = d(&m, &a, &b, Direction::Forward);
+            let bwd = d(&m, &b, &a, Direction::Backward);
+            prop_assert!((fwd - bwd).abs() < 1e-9, "{fwd} vs {bwd}");
+        }
+
+        #[test]
+        fn lower_bounds_hold(a in config(), b in config()) {
+            let m = metric();
+            let beta = m.tool_lower_bound_factor();
+            prop_assert!(beta > 0.0);
+            let tool_gap = (tool(&a.robot).translation.vector - tool(&b.robot).translation.vector).norm();
+            for dir in [Direction::Forward, Direction::Backward] {
+                let dist = d(&m, &a, &b, dir);
+                let lb = m.objects_lower_bound(&a.objects, &query(&b, dir));
+                prop_assert!(lb <= dist + 1e-12);
+                prop_assert!(beta * tool_gap <= dist + 1e-12);
+            }
+        }
+    }
+
+    #[test]
+    fn undefined_subspaces_cost_nothing() {
+        let m = metric();
+        let a = Config {
+            robot: vec![1.0, 1.0],
+            objects: vec![ObjectPose::new(0.0, 0.0, 0.5, 0.0)],
+        };
+        let q = Query {
+            sample: Sample::undefined(1),
+            tool: None,
+            direction: Direction::Forward,
+        };
+        let t = tool(&a.robot);
+        assert_eq!(
+            m.distance(
+                VertexView {
+                    config: &a,
+                    tool: &t
+                },
+                &q
+            ),
+            0.0
+        );
+    }
+
+    #[test]
+    fn moving_an_object_costs_the_penalty_and_the_travel() {
+        let m = metric();
+        let a = Config {
+            robot: vec![0.0, 0.0],
+            objects: vec![ObjectPose::new(1.0, 0.0, 0.5, 0.0)],
+        };
+        let mut s = Sample::undefined(1);
+        s.objects[0] = Some(ObjectPose::new(2.0, 0.0, 0.5, 0.0));
+        let q = Query {
+            sample: s,
+            tool: None,
+            direction: Direction::Forward,
+        };
+        let t = tool(&a.robot);
+        let p = m.params();
+        let expect = p.move_to_object_penalty + 1.0 + p.moving_object_penalty + 1.0;
+        assert!(
+            (m.distance(
+                VertexView {
+                    config: &a,
+                    tool: &t
+                },
+                &q
+            ) - expect)
+                .abs()
+                < 1e-12
+        );
     }
 }

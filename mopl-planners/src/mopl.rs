@@ -1,6 +1,21 @@
-//! `Mopl`: the bidirectional multi-modal RRT of Algorithm 1.
+//! `Mopl`: the bidirectional multi-modal RRT of Algorithm 1 — sample, nearest neighbour (with
+//! PROJ SAMP candidates for the backward tree), EXTEND through the empty-space planner, extend
+//! the other tree towards the new vertex, swap trees every iteration (unbalanced).
 
+use mopl_core::metric::{Direction, Metric, Query, VertexView};
+use mopl_core::stats::{OutcomeKind, Stopwatch};
+use mopl_core::{
+    Config, Contact, LinearScan, NearestIndex, Outcome, PlanContext, PlanStats, Planner,
+    PrimitiveKind, Problem, PropagateCtx, Rng, Sample, Sampler, Segment, Trajectory,
+};
+use rand::SeedableRng;
 use serde::Deserialize;
+
+use crate::esp;
+use crate::extend::Extender;
+use crate::nn::BucketIndex;
+use crate::shortcut::shortcut_transits;
+use crate::tree::{Edge, Tree};
 
 /// Which nearest-neighbour index the trees use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
@@ -61,20 +76,278 @@ impl Mopl {
             p,
         })
     }
+
+    fn index(&self) -> Box<dyn NearestIndex> {
+        match self.p.nn {
+            NnKind::Linear => Box::new(LinearScan::default()),
+            NnKind::Bucketed => Box::new(BucketIndex::new()),
+        }
+    }
 }
 
-impl mopl_core::Planner for Mopl {
+/// Draws of PROJ SAMP's random subspaces before an iteration is given up.
+const PROJ_TRIES: usize = 8;
+
+/// The state of one run.
+struct Search<'a> {
+    problem: &'a Problem,
+    sampler: &'a dyn Sampler,
+    metric: &'a dyn Metric,
+    p: &'a MoplParams,
+    rng: Rng,
+    ext: Extender<'a>,
+    stats: PlanStats,
+}
+
+/// Which timer an extension is charged to.
+#[derive(Clone, Copy, PartialEq)]
+enum Phase {
+    Propagate,
+    Connect,
+}
+
+impl<'a> Search<'a> {
+    fn query(&self, sample: Sample, direction: Direction) -> Query {
+        let tool = sample
+            .robot
+            .as_ref()
+            .map(|q| self.problem.robot.tool_pose(q));
+        Query {
+            sample,
+            tool,
+            direction,
+        }
+    }
+
+    /// The vertex to extend from: the nearest one, or for the backward tree the goal projection
+    /// of the query when it is nearer (it then becomes a new root).
+    fn nearest(&mut self, tree: &mut Tree, q: &Query) -> Option<usize> {
+        let sw = Stopwatch::start();
+        let best = tree.nearest(q, self.metric);
+        let mut pick = best.map(|b| b.0);
+        if tree.direction == Direction::Backward {
+            let problem = self.problem;
+            // Subspaces that neither the sample nor the goal fixes are drawn at random; a draw in
+            // collision is retried a few times rather than wasting the iteration.
+            let random = q.sample.robot.is_none()
+                && !problem.goal.robot.iter().all(|g| g.is_fixed())
+                || q.sample
+                    .objects
+                    .iter()
+                    .zip(&problem.goal.objects)
+                    .any(|(s, g)| s.is_none() && !g.coords[..3].iter().all(|c| c.is_fixed()));
+            let tries = if random { PROJ_TRIES } else { 1 };
+            for _ in 0..tries {
+                let proj = problem
+                    .goal
+                    .project(&q.sample, self.sampler, problem, &mut self.rng);
+                let tool = problem.robot.tool_pose(&proj.robot);
+                let d = self.metric.distance(
+                    VertexView {
+                        config: &proj,
+                        tool: &tool,
+                    },
+                    q,
+                );
+                if best.is_some_and(|b| d >= b.1) {
+                    continue;
+                }
+                if problem.robot.within_limits(&proj.robot, 0.0) && self.ext.checker.free_all(&proj)
+                {
+                    pick = Some(tree.add(proj, tool, None, None));
+                    break;
+                }
+            }
+        }
+        sw.stop(&mut self.stats.nn_s);
+        pick
+    }
+
+    /// EXTEND `tree` from vertex `at` towards `target`; the new vertices' ids and whether the
+    /// target was reached collision-free.
+    fn extend(
+        &mut self,
+        tree: &mut Tree,
+        at: usize,
+        target: &Config,
+        robot_free: bool,
+        phase: Phase,
+    ) -> (Option<usize>, bool) {
+        let sw = Stopwatch::start();
+        let mut ctx = PropagateCtx::new(self.problem, &mut self.rng);
+        let vertex = tree.configs[at].clone();
+        let plan = match tree.direction {
+            Direction::Forward => esp::plan(
+                self.problem,
+                &vertex,
+                target,
+                robot_free,
+                self.p.max_chain,
+                &mut ctx,
+            ),
+            Direction::Backward => esp::plan(
+                self.problem,
+                target,
+                &vertex,
+                false,
+                self.p.max_chain,
+                &mut ctx,
+            ),
+        };
+        self.stats.ik_s += ctx.ik_seconds;
+        // A backward motion that does not end at the vertex cannot join the tree.
+        let usable = tree.direction == Direction::Forward || plan.reached;
+        let result = if usable && !plan.segments.is_empty() {
+            let e = self.ext.extend(tree, at, &plan.segments);
+            (e.added.last().copied(), e.complete && plan.reached)
+        } else {
+            (None, false)
+        };
+        match phase {
+            Phase::Propagate => sw.stop(&mut self.stats.propagate_s),
+            Phase::Connect => sw.stop(&mut self.stats.connect_s),
+        }
+        result
+    }
+
+    /// Lines 4–7 of Algorithm 1: sample and extend `tree`; the last vertex added.
+    fn grow(&mut self, tree: &mut Tree) -> Option<usize> {
+        let sw = Stopwatch::start();
+        let sample = self.sampler.sample(self.problem, &mut self.rng);
+        sw.stop(&mut self.stats.sampling_s);
+        let robot_free = sample.robot.is_none();
+        let q = self.query(sample, tree.direction);
+        let at = self.nearest(tree, &q)?;
+        let target = q.sample.complete(&tree.configs[at]);
+        self.extend(tree, at, &target, robot_free, Phase::Propagate)
+            .0
+    }
+
+    /// Lines 9–13: extend `tree` towards `target`; the vertex equal to it when they connected.
+    fn connect(&mut self, tree: &mut Tree, target: &Config) -> Option<usize> {
+        let q = self.query(Sample::full(target), tree.direction);
+        let at = self.nearest(tree, &q)?;
+        if tree.configs[at] == *target {
+            return Some(at);
+        }
+        match self.extend(tree, at, target, false, Phase::Connect) {
+            (Some(v), true) => Some(v),
+            _ => None,
+        }
+    }
+}
+
+/// Joins the edges of a path into segments, one per empty-space-planner segment.
+fn assemble(edges: &[&Edge]) -> Trajectory {
+    let mut segments: Vec<Segment> = Vec::new();
+    let mut last_origin = None;
+    for e in edges {
+        match segments.last_mut() {
+            Some(s) if last_origin == Some(e.origin) => {
+                s.waypoints.push(e.piece.end().clone());
+            }
+            _ => segments.push(e.piece.clone()),
+        }
+        last_origin = Some(e.origin);
+    }
+    Trajectory { segments }
+}
+
+impl Planner for Mopl {
     fn name(&self) -> &str {
         &self.name
     }
 
-    fn plan(&self, _ctx: &mopl_core::PlanContext) -> mopl_core::Outcome {
-        // Placeholder while the search is written.
-        let _ = &self.p;
-        mopl_core::Outcome {
-            kind: mopl_core::OutcomeKind::TimedOut,
-            trajectory: None,
-            stats: Default::default(),
+    fn plan(&self, ctx: &PlanContext) -> Outcome {
+        let run = ctx.termination.start();
+        let problem = ctx.problem;
+        let (queries0, free0) = problem.world.counts();
+        let mut s = Search {
+            problem,
+            sampler: ctx.sampler,
+            metric: ctx.metric,
+            p: &self.p,
+            rng: Rng::seed_from_u64(ctx.seed),
+            ext: Extender::new(problem, self.p.extend_step),
+            stats: PlanStats::default(),
+        };
+        let mut fwd = Tree::new(Direction::Forward, self.index());
+        let mut bwd = Tree::new(Direction::Backward, self.index());
+        let start = problem.start.clone();
+        fwd.add(
+            start.clone(),
+            problem.robot.tool_pose(&start.robot),
+            None,
+            None,
+        );
+
+        let mut found: Option<Trajectory> = None;
+        let mut end = OutcomeKind::Solved;
+        if problem.goal.contains(&start) {
+            found = Some(Trajectory {
+                segments: vec![Segment::line(
+                    "transit",
+                    PrimitiveKind::Transit,
+                    Contact::Free,
+                    start.clone(),
+                    start,
+                )],
+            });
+        }
+        let mut forward_active = true;
+        while found.is_none() {
+            let vertices = (fwd.len() + bwd.len()) as u64;
+            if let Some(kind) = run.check(s.stats.iterations, vertices) {
+                end = kind;
+                break;
+            }
+            s.stats.iterations += 1;
+            let (a, b) = if forward_active {
+                (&mut fwd, &mut bwd)
+            } else {
+                (&mut bwd, &mut fwd)
+            };
+            if let Some(v) = s.grow(a) {
+                let target = a.configs[v].clone();
+                if forward_active && problem.goal.contains(&target) {
+                    found = Some(assemble(&fwd.path_edges(v)));
+                    break;
+                }
+                if let Some(w) = s.connect(b, &target) {
+                    let (fv, bv) = if forward_active { (v, w) } else { (w, v) };
+                    let mut edges = fwd.path_edges(fv);
+                    edges.extend(bwd.path_edges(bv));
+                    found = Some(assemble(&edges));
+                }
+            }
+            forward_active = !forward_active;
+        }
+
+        let trajectory = found.map(|t| {
+            let Search { ext, rng, .. } = &mut s;
+            shortcut_transits(t, &mut ext.checker, self.p.shortcut_attempts, rng)
+        });
+        let mut stats = s.stats;
+        stats.vertices = (fwd.len() + bwd.len()) as u64;
+        stats.edges = (fwd.edge_count() + bwd.edge_count()) as u64;
+        let (queries, free) = problem.world.counts();
+        stats.collision_checks = queries - queries0;
+        stats.collision_checks_free = free - free0;
+        if let Some(t) = &trajectory {
+            stats.path_vertices = t.vertex_count() as u64;
+            stats.path_length_m = t.tool_length(&*problem.robot, problem.resolution);
+            let (tr, pu, tf) = t.primitive_counts();
+            (stats.transits, stats.pushes, stats.transfers) = (tr as u64, pu as u64, tf as u64);
+        }
+        stats.total_s = run.started().elapsed().as_secs_f64();
+        Outcome {
+            kind: if trajectory.is_some() {
+                OutcomeKind::Solved
+            } else {
+                end
+            },
+            trajectory,
+            stats,
         }
     }
 }

@@ -1,6 +1,8 @@
 //! The sampler of Section III-B.2: focus an object (on a support) or the robot, and set every
 //! other subspace to its start, its goal, or leave it undefined.
 
+use mopl_core::{ObjectPose, Problem, Rng, Sample, Sampler};
+use rand::RngExt;
 use serde::Deserialize;
 
 /// Probabilities of [`MoplSampler`]; defaults follow the original settings (SCENARIOS.md).
@@ -11,6 +13,10 @@ pub struct MoplSamplerParams {
     pub object_focus: f64,
     /// When focusing the robot: probability of its goal configuration (if the goal fixes it).
     pub robot_goal: f64,
+    /// When focusing an object: probability of setting the robot to its goal configuration (if
+    /// the goal fixes it) instead of leaving it undefined — a goal bias: the extension then
+    /// pushes the object and heads for the goal. (The original code always did this, unstated.)
+    pub focus_robot_goal: f64,
     /// Other objects with a goal: probability of leaving them undefined.
     pub goal_object_undefined: f64,
     /// Other objects with a goal: probability of their goal pose (else their start pose).
@@ -24,6 +30,7 @@ impl Default for MoplSamplerParams {
         MoplSamplerParams {
             object_focus: 0.6,
             robot_goal: 0.2,
+            focus_robot_goal: 0.0,
             goal_object_undefined: 0.4,
             goal_object_goal: 0.3,
             free_object_undefined: 0.55,
@@ -44,6 +51,7 @@ impl MoplSampler {
         let probs = [
             ("object_focus", p.object_focus),
             ("robot_goal", p.robot_goal),
+            ("focus_robot_goal", p.focus_robot_goal),
             ("goal_object_undefined", p.goal_object_undefined),
             ("goal_object_goal", p.goal_object_goal),
             ("free_object_undefined", p.free_object_undefined),
@@ -66,26 +74,112 @@ impl MoplSampler {
     }
 }
 
-impl mopl_core::Sampler for MoplSampler {
+impl MoplSampler {
+    /// A non-focused object: its start pose, its goal pose, or undefined.
+    fn other_object(&self, problem: &Problem, j: usize, rng: &mut Rng) -> Option<ObjectPose> {
+        let start = problem.start.objects[j];
+        let goal = &problem.goal.objects[j];
+        let u: f64 = rng.random();
+        if goal.is_free() {
+            (u >= self.p.free_object_undefined).then_some(start)
+        } else if u < self.p.goal_object_undefined {
+            None
+        } else if u < self.p.goal_object_undefined + self.p.goal_object_goal {
+            Some(goal.project(&start))
+        } else {
+            Some(start)
+        }
+    }
+}
+
+impl Sampler for MoplSampler {
     fn name(&self) -> &str {
         &self.name
     }
 
-    fn sample(&self, problem: &mopl_core::Problem, _rng: &mut mopl_core::Rng) -> mopl_core::Sample {
-        let _ = &self.p;
-        mopl_core::Sample::undefined(problem.objects.len())
+    fn sample(&self, problem: &Problem, rng: &mut Rng) -> Sample {
+        let n = problem.objects.len();
+        let mut s = Sample::undefined(n);
+        let focus = (n > 0 && rng.random_bool(self.p.object_focus)).then(|| rng.random_range(0..n));
+        let goal_fixed = problem.goal.robot.iter().all(|g| g.is_fixed());
+        let robot_goal = || problem.goal.robot.iter().map(|g| g.project(0.0)).collect();
+        match focus {
+            Some(i) => {
+                s.objects[i] = Some(self.object_pose(problem, i, rng));
+                if goal_fixed && rng.random_bool(self.p.focus_robot_goal) {
+                    s.robot = Some(robot_goal());
+                }
+            }
+            None => {
+                s.robot = Some(if goal_fixed && rng.random_bool(self.p.robot_goal) {
+                    robot_goal()
+                } else {
+                    self.robot(problem, rng)
+                });
+            }
+        }
+        for j in (0..n).filter(|&j| Some(j) != focus) {
+            s.objects[j] = self.other_object(problem, j, rng);
+        }
+        s
     }
 
-    fn robot(&self, problem: &mopl_core::Problem, _rng: &mut mopl_core::Rng) -> Vec<f64> {
-        problem.start.robot.clone()
+    fn robot(&self, problem: &Problem, rng: &mut Rng) -> Vec<f64> {
+        problem
+            .robot
+            .limits()
+            .iter()
+            .map(|l| {
+                if l.span() > 0.0 {
+                    rng.random_range(l.min..=l.max)
+                } else {
+                    l.min
+                }
+            })
+            .collect()
     }
 
-    fn object_pose(
-        &self,
-        problem: &mopl_core::Problem,
-        i: usize,
-        _rng: &mut mopl_core::Rng,
-    ) -> mopl_core::ObjectPose {
-        problem.start.objects[i]
+    /// Uniform on a support surface chosen uniformly; height from the support, yaw kept from
+    /// the start (pushes cannot turn objects).
+    fn object_pose(&self, problem: &Problem, i: usize, rng: &mut Rng) -> ObjectPose {
+        let start = problem.start.objects[i];
+        if problem.supports.is_empty() {
+            return start;
+        }
+        let sup = &problem.supports[rng.random_range(0..problem.supports.len())];
+        let pick = |rng: &mut Rng, (lo, hi): (f64, f64)| {
+            if hi > lo {
+                rng.random_range(lo..=hi)
+            } else {
+                lo
+            }
+        };
+        let x = pick(rng, sup.x);
+        let y = pick(rng, sup.y);
+        ObjectPose::new(x, y, sup.z, start.yaw)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn probabilities_are_checked() {
+        let bad = MoplSamplerParams {
+            object_focus: 1.5,
+            ..Default::default()
+        };
+        assert!(
+            MoplSampler::new("mopl", bad)
+                .unwrap_err()
+                .contains("object_focus")
+        );
+        let sum = MoplSamplerParams {
+            goal_object_undefined: 0.7,
+            goal_object_goal: 0.7,
+            ..Default::default()
+        };
+        assert!(MoplSampler::new("mopl", sum).is_err());
     }
 }

@@ -30,6 +30,8 @@ pub struct PlanarBase {
     limits: Vec<JointLimit>,
     links: Vec<Link>,
     z: f64,
+    /// Farthest point of the body from its centre.
+    reach: f64,
 }
 
 impl PlanarBase {
@@ -66,6 +68,7 @@ impl PlanarBase {
             });
         }
         Ok(PlanarBase {
+            reach: r,
             limits,
             links: vec![Link {
                 name: "base".into(),
@@ -109,6 +112,16 @@ impl Robot for PlanarBase {
 
     fn tool_links(&self) -> &[usize] {
         &[0]
+    }
+
+    /// Translation plus the body's reach times the turn.
+    fn max_displacement(&self, a: &[f64], b: &[f64]) -> f64 {
+        let t = ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt();
+        if self.limits.len() > 2 {
+            t + self.reach * (a[2] - b[2]).abs()
+        } else {
+            t
+        }
     }
 
     fn ik(&self) -> Option<&dyn InverseKinematics> {
@@ -179,6 +192,18 @@ mod tests {
             for (a, b) in s.iter().zip(&q) {
                 prop_assert!((a - b).abs() < 1e-9);
             }
+        }
+    }
+
+    proptest! {
+        #[test]
+        fn displacement_bounds_every_point(a in prop::collection::vec(-2.0..2.0_f64, 3), b in prop::collection::vec(-2.0..2.0_f64, 3), t in 0.0..1.0_f64) {
+            // A point on the body's rim moves no farther than the bound.
+            let base = base(true);
+            let rim = nalgebra::Point3::new(0.2, 0.0, 0.0);
+            let m: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x + (y - x) * t).collect();
+            let moved = (base.tool_pose(&m) * rim - base.tool_pose(&a) * rim).norm();
+            prop_assert!(moved <= base.max_displacement(&a, &b) + 1e-12);
         }
     }
 

@@ -1,1 +1,123 @@
-fn main() {}
+//! The `mopl` program: list the bundled scenarios, plan one, validate a plan file, benchmark a
+//! scenario over many seeds.
+//!
+//! Exit codes: 0 success (a plan found, a plan valid, a benchmark run), 1 no plan or an invalid
+//! plan, 2 bad input (arguments, scenario or plan files).
+
+mod cli;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Multi-modal manipulation planning.
+#[derive(Debug, Parser)]
+#[command(
+    name = "mopl",
+    version,
+    after_help = "Exit status: 0 success, 1 no plan found or plan invalid, 2 bad input."
+)]
+struct Args {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Lists the bundled scenarios, one per line.
+    List,
+    /// Plans one run and prints a summary.
+    Plan {
+        /// A bundled scenario's name or the path of a .ron file.
+        scenario: String,
+        /// Seed of the run's random generator.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Time budget [s]; the scenario's own when absent.
+        #[arg(long, value_name = "S")]
+        timeout: Option<f64>,
+        /// Write the plan to this file (JSON).
+        #[arg(long, value_name = "PLAN.json")]
+        out: Option<PathBuf>,
+        /// Draw the scenario and the plan, seen from above, into this SVG file.
+        #[arg(long, value_name = "PICTURE.svg")]
+        svg: Option<PathBuf>,
+    },
+    /// Checks a plan file against a scenario with the independent validator.
+    Validate {
+        /// A bundled scenario's name or the path of a .ron file.
+        scenario: String,
+        /// The plan file, as `mopl plan --out` writes it.
+        plan: PathBuf,
+    },
+    /// Runs many seeds in parallel and prints Table-I figures over the solved runs.
+    Bench {
+        /// A bundled scenario's name or the path of a .ron file.
+        scenario: String,
+        /// Number of runs (seeds seed0 .. seed0 + runs - 1).
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+        runs: u64,
+        /// Time budget per run [s]; the scenario's own when absent.
+        #[arg(long, value_name = "S")]
+        timeout: Option<f64>,
+        /// First seed.
+        #[arg(long, default_value_t = 1)]
+        seed0: u64,
+        /// Worker threads; all cores when absent.
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+        threads: Option<u64>,
+        /// Write the figures as JSON to this file.
+        #[arg(long, value_name = "OUT.json")]
+        json: Option<PathBuf>,
+        /// Write each run's plan to DIR/seed-<n>.json.
+        #[arg(long, value_name = "DIR")]
+        plans: Option<PathBuf>,
+    },
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    let result = match args.command {
+        Command::List => cli::commands::list(),
+        Command::Plan {
+            scenario,
+            seed,
+            timeout,
+            out,
+            svg,
+        } => cli::commands::plan(&cli::commands::PlanArgs {
+            scenario,
+            seed,
+            timeout,
+            out,
+            svg,
+        }),
+        Command::Validate { scenario, plan } => cli::commands::validate(&scenario, &plan),
+        Command::Bench {
+            scenario,
+            runs,
+            timeout,
+            seed0,
+            threads,
+            json,
+            plans,
+        } => cli::bench::bench(&cli::bench::BenchArgs {
+            scenario,
+            runs,
+            timeout,
+            seed0,
+            threads: threads.map(|t| t as usize),
+            json,
+            plans,
+        }),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            // Messages start with the file position where there is one, as compilers print them.
+            eprintln!("{e}");
+            ExitCode::from(2)
+        }
+    }
+}

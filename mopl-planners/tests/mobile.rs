@@ -1,0 +1,214 @@
+//! MOPL on a hand-built MOBILE BLOCKED problem (no scenario file): solves, reproduces, and the
+//! bucketed nearest-neighbour index answers exactly as the linear scan.
+
+use std::sync::Arc;
+use std::time::Duration;
+
+use mopl_core::problem::ProblemParts;
+use mopl_core::{
+    CoordGoal, Goal, Iso3, Object, ObjectGoal, ObjectPose, PlanContext, Planner, Problem, Shape,
+    Support, Termination, Vec3,
+};
+use mopl_planners::{
+    Mopl, MoplParams, MoplSampler, MoplSamplerParams, NnKind, SummedMetric, SummedMetricParams,
+};
+use mopl_primitives::{Push, PushParams, Transit, TransitParams};
+use mopl_robots::{PlanarBase, PlanarBaseParams};
+
+fn boxed(name: &str, x: f64, y: f64, sx: f64, sy: f64) -> (String, Iso3, Shape) {
+    (
+        name.into(),
+        Iso3::translation(x, y, 0.5),
+        Shape::Cuboid {
+            half_extents: [sx / 2.0, sy / 2.0, 0.5],
+        },
+    )
+}
+
+fn mobile_blocked() -> Problem {
+    let robot = PlanarBase::new(PlanarBaseParams {
+        x: (-2.5, 2.5),
+        y: (-2.5, 2.5),
+        yaw: None,
+        z: 0.5,
+        body: Shape::Sphere { radius: 0.2 },
+    })
+    .unwrap();
+    let obstacles = vec![
+        boxed("wall_n", 0.0, 2.55, 5.2, 0.1),
+        boxed("wall_s", 0.0, -2.55, 5.2, 0.1),
+        boxed("wall_e", 2.55, 0.0, 0.1, 5.2),
+        boxed("wall_w", -2.55, 0.0, 0.1, 5.2),
+        boxed("box_1", -1.0, 0.0, 1.0, 1.0),
+        boxed("box_2", 0.0, -1.0, 1.0, 1.0),
+        boxed("box_3", 1.7, 0.8, 1.0, 1.3),
+    ];
+    let starts = [(-2.0, 0.3), (0.8, -0.1), (-1.5, -1.5), (1.2, 1.9)];
+    let objects = (0..4)
+        .map(|i| Object {
+            name: format!("object_{i}"),
+            shape: Shape::Cylinder {
+                radius: 0.2,
+                half_height: 0.25,
+            },
+        })
+        .collect();
+    let transit = Transit::new("transit", TransitParams::default());
+    let push = Push::new(
+        "push",
+        PushParams {
+            stand_off: 0.41,
+            height_offset: 0.0,
+            max_length: f64::INFINITY,
+        },
+        transit.clone(),
+    )
+    .unwrap();
+    let mut goal_objects = vec![ObjectGoal::FREE; 4];
+    goal_objects[2] = ObjectGoal::at(-0.9, -0.9, 0.5);
+    Problem::new(ProblemParts {
+        name: "mobile_blocked".into(),
+        robot: Arc::new(robot),
+        obstacles,
+        objects,
+        supports: vec![Support {
+            name: "floor".into(),
+            x: (-2.5, 2.5),
+            y: (-2.5, 2.5),
+            z: 0.5,
+        }],
+        sampling_box: None,
+        primitives: vec![Box::new(transit), Box::new(push)],
+        start: mopl_core::Config {
+            robot: vec![1.9, 1.9],
+            objects: starts
+                .iter()
+                .map(|&(x, y)| ObjectPose::new(x, y, 0.5, 0.0))
+                .collect(),
+        },
+        goal: Goal {
+            robot: vec![CoordGoal::Fixed(0.0), CoordGoal::Fixed(0.0)],
+            objects: goal_objects,
+            tolerance: 1e-6,
+        },
+        resolution: 0.05,
+    })
+    .unwrap()
+}
+
+fn run(seed: u64, nn: NnKind) -> mopl_core::Outcome {
+    run_on(&mobile_blocked(), seed, nn)
+}
+
+fn run_on(problem: &Problem, seed: u64, nn: NnKind) -> mopl_core::Outcome {
+    let sampler = MoplSampler::new(
+        "mopl",
+        MoplSamplerParams {
+            focus_robot_goal: std::env::var("FRG")
+                .map(|v| v.parse().unwrap())
+                .unwrap_or(0.5),
+            free_object_undefined: std::env::var("FOU")
+                .map(|v| v.parse().unwrap())
+                .unwrap_or(0.55),
+            goal_object_undefined: std::env::var("GOU")
+                .map(|v| v.parse().unwrap())
+                .unwrap_or(0.4),
+            goal_object_goal: std::env::var("GOG")
+                .map(|v| v.parse().unwrap())
+                .unwrap_or(0.3),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let metric = SummedMetric::new(
+        "summed",
+        SummedMetricParams {
+            joint_weight: 0.0,
+            position_weight: 1.0,
+            orientation_weight: 0.0,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let planner = Mopl::new(
+        "mopl",
+        MoplParams {
+            nn,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    planner.plan(&PlanContext {
+        problem,
+        sampler: &sampler,
+        metric: &metric,
+        termination: Termination::time(Duration::from_secs(
+            std::env::var("TMO")
+                .map(|v| v.parse().unwrap())
+                .unwrap_or(5),
+        )),
+        seed,
+    })
+}
+
+#[test]
+fn solves_mobile_blocked() {
+    for seed in [1, 7, 16, 18, 19] {
+        let problem = mobile_blocked();
+        let o = run_on(&problem, seed, NnKind::Bucketed);
+        let _ = Vec3::zeros();
+        assert!(o.solved(), "seed {seed}: {:?} {:?}", o.kind, o.stats);
+        let t = o.trajectory.unwrap();
+        if let Err(v) = mopl_core::validate(&problem, &t, &Default::default()) {
+            panic!("seed {seed}: invalid plan: {v}");
+        }
+        let end = t.end().unwrap();
+        assert!((end.objects[2].x + 0.9).abs() < 1e-6);
+        eprintln!("seed {seed}: {:?}", o.stats);
+    }
+}
+
+#[test]
+#[ignore = "experiment"]
+fn experiment() {
+    let n: u64 = std::env::var("SEEDS")
+        .map(|v| v.parse().unwrap())
+        .unwrap_or(20);
+    let mut solved = 0;
+    let mut times = vec![];
+    for seed in 1..=n {
+        let o = run(seed, NnKind::Bucketed);
+        if o.solved() {
+            solved += 1;
+            times.push(o.stats.total_s);
+        }
+        eprintln!(
+            "EXP seed {seed} {} t {:.3} it {} v {} nn {:.3}",
+            o.solved(),
+            o.stats.total_s,
+            o.stats.iterations,
+            o.stats.vertices,
+            o.stats.nn_s
+        );
+    }
+    let mean = times.iter().sum::<f64>() / times.len().max(1) as f64;
+    eprintln!("EXP solved {solved}/{n} mean {mean:.3}");
+}
+
+#[test]
+fn bucketed_index_matches_linear_scan() {
+    for seed in 1..=3 {
+        let a = run(seed, NnKind::Bucketed);
+        let b = run(seed, NnKind::Linear);
+        assert_eq!(a.trajectory, b.trajectory, "seed {seed}");
+        assert_eq!(a.stats.iterations, b.stats.iterations);
+    }
+}
+
+#[test]
+fn same_seed_same_plan() {
+    assert_eq!(
+        run(7, NnKind::Bucketed).trajectory,
+        run(7, NnKind::Bucketed).trajectory
+    );
+}

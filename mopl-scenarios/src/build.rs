@@ -1,0 +1,574 @@
+//! `Scenario::build`: validates the spec's values, resolves plugin names through the
+//! [`Registry`], and assembles the runtime [`Problem`], sampler, metric and planner.
+
+use std::collections::HashMap;
+use std::fmt;
+use std::path::Path;
+use std::time::Duration;
+
+use mopl_core::problem::ProblemParts;
+use mopl_core::{
+    Config, CoordGoal, CoreError, Goal, Iso3, Metric, Object, ObjectGoal, ObjectPose, Planner,
+    Problem, Robot, Sampler, SamplingBox, Shape, Support, Vec3,
+};
+
+use crate::error::{PluginError, RegistryError, ScenarioError};
+use crate::load::{Scenario, Source};
+use crate::registry::{Factory, FactoryCtx, Params, PluginKind, Registry};
+use crate::spec::{CoordGoalSpec, ObjectGoalSpec, PluginSpec, ScenarioSpec, ShapeSpec};
+
+/// Goal tolerance when the file gives none.
+const DEFAULT_GOAL_TOLERANCE: f64 = 1e-6;
+
+/// A scenario turned into runtime objects, ready to plan.
+pub struct Built {
+    /// The task.
+    pub problem: Problem,
+    /// The sampler the scenario names.
+    pub sampler: Box<dyn Sampler>,
+    /// The metric the scenario names.
+    pub metric: Box<dyn Metric>,
+    /// The planner the scenario names.
+    pub planner: Box<dyn Planner>,
+    /// The scenario's default planning budget.
+    pub timeout: Duration,
+}
+
+impl fmt::Debug for Built {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Built")
+            .field("problem", &self.problem)
+            .field("sampler", &self.sampler.name())
+            .field("metric", &self.metric.name())
+            .field("planner", &self.planner.name())
+            .field("timeout", &self.timeout)
+            .finish()
+    }
+}
+
+impl Scenario {
+    /// Validates the scenario and builds its problem and plugins with `registry`'s factories.
+    /// Errors point at the offending place in the file.
+    pub fn build(&self, registry: &Registry) -> Result<Built, ScenarioError> {
+        let spec = self.parse()?;
+        let b = Builder {
+            src: Source::new(self.text(), self.origin()),
+            text: self.text(),
+            registry,
+            base_dir: self.base_dir(),
+        };
+        b.build(&spec)
+    }
+}
+
+struct Builder<'a> {
+    src: Source<'a>,
+    text: &'a str,
+    registry: &'a Registry,
+    base_dir: Option<&'a Path>,
+}
+
+type R<T> = Result<T, ScenarioError>;
+
+/// The movable objects, their start poses and their goals.
+struct Objects {
+    objects: Vec<Object>,
+    starts: Vec<ObjectPose>,
+    goals: Vec<ObjectGoal>,
+}
+
+impl Builder<'_> {
+    fn build(&self, spec: &ScenarioSpec) -> R<Built> {
+        let robot = self.plugin("robot", PluginKind::Robot, &spec.robot, Registry::robot)?;
+        self.check_links(&*robot)?;
+        // Obstacles and objects share one namespace: collision messages name them.
+        let mut names = HashMap::new();
+        let obstacles = self.obstacles(spec, &mut names)?;
+        let objects = self.objects(spec, &mut names)?;
+        let supports = self.supports(spec)?;
+        let sampling_box = self.sampling_box(spec)?;
+        let robot_goal = self.robot_vectors(spec, &*robot)?;
+        let tolerance = spec.goal_tolerance.unwrap_or(DEFAULT_GOAL_TOLERANCE);
+        self.positive("goal_tolerance", tolerance)?;
+        self.positive("resolution", spec.resolution)?;
+        self.positive("timeout", spec.timeout)?;
+        let timeout = Duration::try_from_secs_f64(spec.timeout).map_err(|_| {
+            self.invalid(
+                "timeout",
+                "a number of seconds that fits a duration",
+                spec.timeout,
+            )
+        })?;
+
+        let primitives = self.primitives(spec)?;
+        let sampler = self.plugin(
+            "sampler",
+            PluginKind::Sampler,
+            &spec.sampler,
+            Registry::sampler,
+        )?;
+        let metric = self.plugin("metric", PluginKind::Metric, &spec.metric, Registry::metric)?;
+        let planner = self.plugin(
+            "planner",
+            PluginKind::Planner,
+            &spec.planner,
+            Registry::planner,
+        )?;
+
+        let links: Vec<String> = robot.links().iter().map(|l| l.name.clone()).collect();
+        let problem = Problem::new(ProblemParts {
+            name: spec.name.clone(),
+            robot,
+            obstacles,
+            objects: objects.objects,
+            supports,
+            sampling_box,
+            primitives,
+            start: Config {
+                robot: spec.start.clone(),
+                objects: objects.starts,
+            },
+            goal: Goal {
+                robot: robot_goal,
+                objects: objects.goals,
+                tolerance,
+            },
+            resolution: spec.resolution,
+        })
+        .map_err(|e| self.core_error(spec, &links, e))?;
+        Ok(Built {
+            problem,
+            sampler,
+            metric,
+            planner,
+            timeout,
+        })
+    }
+
+    fn obstacles<'s>(
+        &self,
+        spec: &'s ScenarioSpec,
+        names: &mut HashMap<&'s str, String>,
+    ) -> R<Vec<(String, Iso3, Shape)>> {
+        let mut out = Vec::new();
+        for (i, o) in spec.obstacles.iter().enumerate() {
+            let p = format!("obstacles[{i}]");
+            self.unique(names, &o.name, &p)?;
+            let shape = self.shape(&format!("{p}.shape"), &o.shape)?;
+            let (x, y, z) = self.point(&format!("{p}.position"), o.position)?;
+            self.finite(&format!("{p}.yaw"), o.yaw)?;
+            let pose = Iso3::new(Vec3::new(x, y, z), Vec3::new(0.0, 0.0, o.yaw));
+            out.push((o.name.clone(), pose, shape));
+        }
+        Ok(out)
+    }
+
+    fn objects<'s>(
+        &self,
+        spec: &'s ScenarioSpec,
+        names: &mut HashMap<&'s str, String>,
+    ) -> R<Objects> {
+        let mut out = Objects {
+            objects: Vec::new(),
+            starts: Vec::new(),
+            goals: Vec::new(),
+        };
+        for (i, o) in spec.objects.iter().enumerate() {
+            let p = format!("objects[{i}]");
+            self.unique(names, &o.name, &p)?;
+            let shape = self.shape(&format!("{p}.shape"), &o.shape)?;
+            let (x, y, z) = self.point(&format!("{p}.start"), o.start)?;
+            self.finite(&format!("{p}.start_yaw"), o.start_yaw)?;
+            out.objects.push(Object {
+                name: o.name.clone(),
+                shape,
+            });
+            out.starts.push(ObjectPose::new(x, y, z, o.start_yaw));
+            out.goals
+                .push(self.object_goal(&format!("{p}.goal"), &o.goal)?);
+        }
+        Ok(out)
+    }
+
+    fn supports(&self, spec: &ScenarioSpec) -> R<Vec<Support>> {
+        let mut names = HashMap::new();
+        let mut out = Vec::new();
+        for (i, s) in spec.supports.iter().enumerate() {
+            let p = format!("supports[{i}]");
+            self.unique(&mut names, &s.name, &p)?;
+            self.interval(&format!("{p}.x"), s.x)?;
+            self.interval(&format!("{p}.y"), s.y)?;
+            self.finite(&format!("{p}.z"), s.z)?;
+            out.push(Support {
+                name: s.name.clone(),
+                x: s.x,
+                y: s.y,
+                z: s.z,
+            });
+        }
+        Ok(out)
+    }
+
+    fn sampling_box(&self, spec: &ScenarioSpec) -> R<Option<SamplingBox>> {
+        let Some(b) = &spec.sampling_box else {
+            return Ok(None);
+        };
+        let min = self.point("sampling_box.min", b.min)?;
+        let max = self.point("sampling_box.max", b.max)?;
+        if !(min.0 <= max.0 && min.1 <= max.1 && min.2 <= max.2) {
+            return Err(self.invalid(
+                "sampling_box",
+                "`max` at least `min` in every coordinate",
+                format!("min {min:?}, max {max:?}"),
+            ));
+        }
+        Ok(Some(SamplingBox {
+            min: [min.0, min.1, min.2],
+            max: [max.0, max.1, max.2],
+        }))
+    }
+
+    /// Checks the robot's start and goal against its joints; returns the goal.
+    fn robot_vectors(&self, spec: &ScenarioSpec, robot: &dyn Robot) -> R<Vec<CoordGoal>> {
+        let dof = robot.dof();
+        let per_joint = |what: &str| {
+            format!(
+                "{dof} {what} (robot `{}` has {dof} degrees of freedom)",
+                robot.name()
+            )
+        };
+        let within = |path: &str, j: usize, v: f64| {
+            let l = robot.limits()[j];
+            if v.is_finite() && l.contains(v, 1e-9) {
+                Ok(())
+            } else {
+                Err(self.invalid(
+                    path,
+                    format!("a value within joint {j}'s limits [{}, {}]", l.min, l.max),
+                    v,
+                ))
+            }
+        };
+        if spec.start.len() != dof {
+            return Err(self.invalid(
+                "start",
+                per_joint("joint values"),
+                format!("{} values", spec.start.len()),
+            ));
+        }
+        for (j, v) in spec.start.iter().enumerate() {
+            within(&format!("start[{j}]"), j, *v)?;
+        }
+        if spec.goal.len() != dof {
+            return Err(self.invalid(
+                "goal",
+                per_joint("joint goals"),
+                format!("{} goals", spec.goal.len()),
+            ));
+        }
+        let mut goal = Vec::new();
+        for (j, g) in spec.goal.iter().enumerate() {
+            let p = format!("goal[{j}]");
+            let g = self.coord_goal(&p, g)?;
+            if let CoordGoal::Fixed(v) = g {
+                within(&p, j, v)?;
+            }
+            goal.push(g);
+        }
+        Ok(goal)
+    }
+
+    fn primitives(&self, spec: &ScenarioSpec) -> R<Vec<Box<dyn mopl_core::Primitive>>> {
+        if spec.primitives.is_empty() {
+            return Err(self.invalid("primitives", "at least one primitive", "none"));
+        }
+        let mut names = HashMap::new();
+        let mut out = Vec::new();
+        for (i, p) in spec.primitives.iter().enumerate() {
+            let path = format!("primitives[{i}]");
+            // Segments are labelled by instance name, so two instances must not share one.
+            self.unique(&mut names, p.instance_name(), &path)?;
+            let prim = self.plugin(&path, PluginKind::Primitive, p, Registry::primitive)?;
+            if prim.name() != p.instance_name() {
+                return Err(ScenarioError::Plugin {
+                    at: self.src.at(&path),
+                    kind: PluginKind::Primitive,
+                    name: p.kind.clone(),
+                    message: format!(
+                        "the factory named its primitive `{}` instead of `{}` (FactoryCtx::name)",
+                        prim.name(),
+                        p.instance_name()
+                    ),
+                });
+            }
+            out.push(prim);
+        }
+        Ok(out)
+    }
+
+    /// Looks the plugin up and runs its factory; errors point into the plugin's entry.
+    fn plugin<T>(
+        &self,
+        path: &str,
+        kind: PluginKind,
+        spec: &PluginSpec,
+        get: impl for<'r> Fn(&'r Registry, &str) -> Result<&'r Factory<T>, RegistryError>,
+    ) -> R<T> {
+        let factory = get(self.registry, &spec.kind).map_err(|e| {
+            let at = self.src.at(&format!("{path}.kind"));
+            match e {
+                RegistryError::Unknown {
+                    name,
+                    known,
+                    suggestion,
+                    ..
+                } => ScenarioError::UnknownPlugin {
+                    at,
+                    kind,
+                    name,
+                    known,
+                    suggestion,
+                },
+                other => ScenarioError::Parse {
+                    at,
+                    message: other.to_string(),
+                },
+            }
+        })?;
+        let offset = spec
+            .params
+            .and_then(|raw| {
+                (raw.get_ron().as_ptr() as usize).checked_sub(self.text.as_ptr() as usize)
+            })
+            .filter(|o| *o <= self.text.len())
+            .unwrap_or_else(|| self.src.offset_of(path));
+        let params = Params::new(spec.params, offset);
+        let ctx = FactoryCtx::new(spec.instance_name(), self.base_dir);
+        factory(&params, &ctx).map_err(|e| match e {
+            PluginError::Params { offset, error } => self.src.ron_error(offset, &error),
+            PluginError::Invalid { field, message } => {
+                let at = match field {
+                    Some(f) => format!("{path}.params.{f}"),
+                    None => format!("{path}.params"),
+                };
+                ScenarioError::Plugin {
+                    at: self.src.at(&at),
+                    kind,
+                    name: spec.kind.clone(),
+                    message,
+                }
+            }
+        })
+    }
+
+    /// The robot's own collision shapes must be valid too; the factory may not have checked.
+    fn check_links(&self, robot: &dyn Robot) -> R<()> {
+        for link in robot.links() {
+            for (_, shape) in &link.shapes {
+                let ok = match shape {
+                    Shape::Sphere { radius } => positive(*radius),
+                    Shape::Cuboid { half_extents } => half_extents.iter().all(|h| positive(*h)),
+                    Shape::Cylinder {
+                        radius,
+                        half_height,
+                    }
+                    | Shape::Capsule {
+                        radius,
+                        half_height,
+                    } => positive(*radius) && positive(*half_height),
+                    Shape::Convex { points } => {
+                        points.len() >= 4 && points.iter().flatten().all(|v| v.is_finite())
+                    }
+                };
+                if !ok {
+                    return Err(self.invalid(
+                        "robot.params",
+                        format!("link `{}` to have sizes that are finite and > 0", link.name),
+                        format!("{shape:?}"),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn shape(&self, path: &str, s: &ShapeSpec) -> R<Shape> {
+        let pos = |field: &str, v: f64| self.positive(&format!("{path}.{field}"), v);
+        Ok(match s {
+            ShapeSpec::Sphere { radius } => {
+                pos("radius", *radius)?;
+                Shape::Sphere { radius: *radius }
+            }
+            ShapeSpec::Cuboid { half_extents: h } => {
+                for (k, v) in [h.0, h.1, h.2].into_iter().enumerate() {
+                    pos(&format!("half_extents[{k}]"), v)?;
+                }
+                Shape::Cuboid {
+                    half_extents: [h.0, h.1, h.2],
+                }
+            }
+            ShapeSpec::Cylinder {
+                radius,
+                half_height,
+            } => {
+                pos("radius", *radius)?;
+                pos("half_height", *half_height)?;
+                Shape::Cylinder {
+                    radius: *radius,
+                    half_height: *half_height,
+                }
+            }
+            ShapeSpec::Capsule {
+                radius,
+                half_height,
+            } => {
+                pos("radius", *radius)?;
+                pos("half_height", *half_height)?;
+                Shape::Capsule {
+                    radius: *radius,
+                    half_height: *half_height,
+                }
+            }
+            ShapeSpec::Convex { points } => {
+                if points.len() < 4 {
+                    return Err(self.invalid(
+                        &format!("{path}.points"),
+                        "at least 4 points",
+                        points.len(),
+                    ));
+                }
+                let mut out = Vec::new();
+                for (k, p) in points.iter().enumerate() {
+                    let (x, y, z) = self.point(&format!("{path}.points[{k}]"), *p)?;
+                    out.push([x, y, z]);
+                }
+                Shape::Convex { points: out }
+            }
+        })
+    }
+
+    fn object_goal(&self, path: &str, g: &ObjectGoalSpec) -> R<ObjectGoal> {
+        Ok(match g {
+            ObjectGoalSpec::Free => ObjectGoal::FREE,
+            ObjectGoalSpec::At(x, y, z) => {
+                let (x, y, z) = self.point(path, (*x, *y, *z))?;
+                ObjectGoal::at(x, y, z)
+            }
+            ObjectGoalSpec::Pose { x, y, z, yaw } => ObjectGoal {
+                coords: [
+                    self.coord_goal(&format!("{path}.x"), x)?,
+                    self.coord_goal(&format!("{path}.y"), y)?,
+                    self.coord_goal(&format!("{path}.z"), z)?,
+                    self.coord_goal(&format!("{path}.yaw"), yaw)?,
+                ],
+            },
+        })
+    }
+
+    fn coord_goal(&self, path: &str, g: &CoordGoalSpec) -> R<CoordGoal> {
+        Ok(match *g {
+            CoordGoalSpec::Fixed(v) => {
+                self.finite(path, v)?;
+                CoordGoal::Fixed(v)
+            }
+            CoordGoalSpec::Free => CoordGoal::Free,
+            CoordGoalSpec::Range(lo, hi) => {
+                self.interval(path, (lo, hi))?;
+                CoordGoal::Range(lo, hi)
+            }
+        })
+    }
+
+    fn unique<'n>(&self, seen: &mut HashMap<&'n str, String>, name: &'n str, path: &str) -> R<()> {
+        let at = format!("{path}.name");
+        if name.is_empty() {
+            return Err(self.invalid(&at, "a non-empty name", "\"\""));
+        }
+        if let Some(first) = seen.get(name) {
+            return Err(self.invalid(
+                &at,
+                "a name not used before",
+                format!("`{name}`, already used by {first}"),
+            ));
+        }
+        seen.insert(name, path.to_string());
+        Ok(())
+    }
+
+    fn finite(&self, path: &str, v: f64) -> R<()> {
+        if v.is_finite() {
+            Ok(())
+        } else {
+            Err(self.invalid(path, "a finite number", v))
+        }
+    }
+
+    fn positive(&self, path: &str, v: f64) -> R<()> {
+        if positive(v) {
+            Ok(())
+        } else {
+            Err(self.invalid(path, "a finite number > 0", v))
+        }
+    }
+
+    fn interval(&self, path: &str, (lo, hi): (f64, f64)) -> R<()> {
+        self.finite(&format!("{path}[0]"), lo)?;
+        self.finite(&format!("{path}[1]"), hi)?;
+        if lo <= hi {
+            Ok(())
+        } else {
+            Err(self.invalid(
+                path,
+                "an interval (lo, hi) with lo ≤ hi",
+                format!("({lo}, {hi})"),
+            ))
+        }
+    }
+
+    fn point(&self, path: &str, p: (f64, f64, f64)) -> R<(f64, f64, f64)> {
+        for (k, v) in [p.0, p.1, p.2].into_iter().enumerate() {
+            self.finite(&format!("{path}[{k}]"), v)?;
+        }
+        Ok(p)
+    }
+
+    fn invalid(
+        &self,
+        path: &str,
+        expected: impl Into<String>,
+        found: impl fmt::Display,
+    ) -> ScenarioError {
+        ScenarioError::Invalid {
+            at: self.src.at(path),
+            expected: expected.into(),
+            found: found.to_string(),
+        }
+    }
+
+    /// Points a core error at the part of the file most likely at fault: the robot's start when
+    /// it names a robot link, else the start pose of an object it names.
+    fn core_error(&self, spec: &ScenarioSpec, links: &[String], e: CoreError) -> ScenarioError {
+        let text = e.to_string();
+        let names = |n: &String| text.contains(&format!("`{n}`"));
+        let object = spec.objects.iter().position(|o| names(&o.name));
+        let path = match (&e, object) {
+            (CoreError::StartInCollision { .. }, _) if links.iter().any(names) => "start".into(),
+            (_, Some(i)) => format!("objects[{i}].start"),
+            (CoreError::NotPositive { what, .. }, None) if what == "resolution" => {
+                "resolution".into()
+            }
+            (CoreError::StartInCollision { .. } | CoreError::OutOfRange { .. }, None) => {
+                "start".into()
+            }
+            _ => String::new(),
+        };
+        ScenarioError::Problem {
+            at: self.src.at(&path),
+            source: e,
+        }
+    }
+}
+
+fn positive(v: f64) -> bool {
+    v.is_finite() && v > 0.0
+}

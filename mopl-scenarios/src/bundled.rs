@@ -1,0 +1,27 @@
+//! Scenarios embedded in the library (and so in the `mopl` binary), so that they load by name
+//! from any directory.
+
+/// Name → RON text, in the order `names` lists them.
+const BUNDLED: &[(&str, &str)] = &[
+    (
+        "mobile_blocked",
+        include_str!("../scenarios/mobile_blocked.ron"),
+    ),
+    (
+        "mobile_blocked_3",
+        include_str!("../scenarios/mobile_blocked_3.ron"),
+    ),
+];
+
+/// The names of the bundled scenarios.
+pub fn names() -> impl Iterator<Item = &'static str> {
+    BUNDLED.iter().map(|(name, _)| *name)
+}
+
+/// The RON text of the bundled scenario `name`.
+pub fn get(name: &str) -> Option<&'static str> {
+    BUNDLED
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, text)| *text)
+}

@@ -1,0 +1,170 @@
+//! `mopl bench`: seeds run in parallel on a rayon pool, every plan validated, then the Table-I
+//! figures over the solved runs as a text table and optionally as JSON.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use indicatif::{ProgressBar, ProgressStyle};
+use mopl_core::validate::{ValidationOptions, validate};
+use mopl_core::{OutcomeKind, PlanStats};
+use rayon::prelude::*;
+
+use super::commands::{Failure, Loaded, run, time_budget};
+use super::planfile::PlanFile;
+use super::report::{BenchReport, summaries, table};
+
+/// What `mopl bench` was asked.
+pub struct BenchArgs {
+    /// Scenario name or path.
+    pub scenario: String,
+    /// Number of runs.
+    pub runs: u64,
+    /// Time budget per run [s].
+    pub timeout: Option<f64>,
+    /// First seed.
+    pub seed0: u64,
+    /// Worker threads; all cores when `None`.
+    pub threads: Option<usize>,
+    /// JSON report to write.
+    pub json: Option<PathBuf>,
+    /// Directory for the plan files.
+    pub plans: Option<PathBuf>,
+}
+
+/// The result of one seed.
+struct RunResult {
+    seed: u64,
+    kind: OutcomeKind,
+    stats: PlanStats,
+    /// A trajectory came back.
+    has_plan: bool,
+    /// The validator's complaint about the returned plan, if any.
+    violation: Option<String>,
+}
+
+impl RunResult {
+    /// Solved, with a plan the validator accepted.
+    fn counts(&self) -> bool {
+        self.kind == OutcomeKind::Solved && self.has_plan && self.violation.is_none()
+    }
+}
+
+/// Runs the benchmark; exit 0 when it ran, whatever the runs' outcomes.
+pub fn bench(a: &BenchArgs) -> Result<ExitCode, Failure> {
+    let loaded = Loaded::new(&a.scenario)?;
+    let first = loaded.build()?;
+    let timeout = time_budget(a.timeout, &first)?;
+    let planner = first.planner.name().to_owned();
+    drop(first);
+    let threads = a
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let last_seed = a
+        .seed0
+        .checked_add(a.runs - 1)
+        .ok_or_else(|| format!("--seed0 {} + --runs {} overflows", a.seed0, a.runs))?;
+    if let Some(dir) = &a.plans {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| format!("{}: cannot create the directory: {e}", dir.display()))?;
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| format!("cannot start {threads} threads: {e}"))?;
+
+    let bar = ProgressBar::new(a.runs);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{prefix} [{elapsed_precise}] {wide_bar} {pos}/{len} runs, {msg} (eta {eta})",
+        )
+        .expect("valid template"),
+    );
+    bar.set_prefix(loaded.name().to_owned());
+    bar.set_message("0 solved");
+    let solved_so_far = AtomicUsize::new(0);
+    let opts = ValidationOptions::default();
+
+    let one = |seed: u64| -> Result<RunResult, Failure> {
+        // A fresh build per run: the collision counters belong to one problem.
+        let built = loaded.build()?;
+        let outcome = run(&built, timeout, seed);
+        let mut violation = None;
+        if let Some(t) = &outcome.trajectory {
+            if let Some(dir) = &a.plans {
+                let path = dir.join(format!("seed-{seed}.json"));
+                PlanFile::new(loaded.name(), &planner, seed, t.clone())
+                    .write(&path)
+                    .map_err(|e| format!("{}: cannot write the plan: {e}", path.display()))?;
+            }
+            if outcome.solved() {
+                violation = validate(&built.problem, t, &opts)
+                    .err()
+                    .map(|v| v.to_string());
+            }
+        }
+        let r = RunResult {
+            seed,
+            kind: outcome.kind,
+            stats: outcome.stats,
+            has_plan: outcome.trajectory.is_some(),
+            violation,
+        };
+        if r.counts() {
+            let n = solved_so_far.fetch_add(1, Ordering::Relaxed) + 1;
+            bar.set_message(format!("{n} solved"));
+        }
+        bar.inc(1);
+        Ok(r)
+    };
+    // An indexed parallel iterator collects in seed order whatever the thread count.
+    let results: Result<Vec<RunResult>, Failure> = pool.install(|| {
+        (a.seed0..=last_seed)
+            .into_par_iter()
+            .map(one)
+            .collect::<Result<_, _>>()
+    });
+    bar.finish_and_clear();
+    let results = results?;
+
+    let mut invalid = 0;
+    for r in &results {
+        if let Some(v) = &r.violation {
+            invalid += 1;
+            eprintln!("seed {}: INVALID plan: {v}", r.seed);
+        } else if r.kind == OutcomeKind::Solved && !r.has_plan {
+            eprintln!("seed {}: reported solved but returned no plan", r.seed);
+        }
+    }
+    let solved: Vec<&PlanStats> = results
+        .iter()
+        .filter(|r| r.counts())
+        .map(|r| &r.stats)
+        .collect();
+    let report = BenchReport {
+        scenario: loaded.name().to_owned(),
+        planner,
+        runs: results.len(),
+        solved: solved.len(),
+        success_rate: solved.len() as f64 / results.len() as f64,
+        invalid,
+        timeout_s: timeout.as_secs_f64(),
+        threads,
+        seed0: a.seed0,
+        stats: summaries(&solved),
+    };
+    let ended = |k: OutcomeKind| results.iter().filter(|r| r.kind == k).count();
+    let failures = [
+        ("timed out", ended(OutcomeKind::TimedOut)),
+        ("hit the iteration cap", ended(OutcomeKind::IterationLimit)),
+        ("hit the vertex cap", ended(OutcomeKind::VertexLimit)),
+    ];
+    print!("{}", table(&report, &failures));
+    if let Some(path) = &a.json {
+        let mut text = serde_json::to_string_pretty(&report).expect("report serialises");
+        text.push('\n');
+        std::fs::write(path, text)
+            .map_err(|e| format!("{}: cannot write the report: {e}", path.display()))?;
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,195 @@
+//! The `list`, `plan` and `validate` subcommands, and the steps they share with `bench`:
+//! loading and building a scenario, the time budget, one planning run.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Duration;
+
+use mopl_core::validate::{ValidationOptions, validate as check};
+use mopl_core::{Outcome, OutcomeKind, PlanContext, PlanStats, Termination};
+use mopl_scenarios::{Built, Registry, Scenario};
+
+use super::planfile::PlanFile;
+use super::svg;
+
+/// A message for stderr; the command then exits with 2 (bad input).
+pub type Failure = String;
+
+/// The vertex cap of every run: it bounds memory on long runs, far above what a run reaches.
+const MAX_VERTICES: u64 = 5_000_000;
+
+/// `mopl list`.
+pub fn list() -> Result<ExitCode, Failure> {
+    for name in mopl_scenarios::bundled::names() {
+        println!("{name}");
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// A scenario and the registry its plugin names resolve in.
+pub struct Loaded {
+    /// The scenario as read.
+    pub scenario: Scenario,
+    /// The default registry.
+    pub registry: Registry,
+}
+
+impl Loaded {
+    /// Loads a bundled scenario by name or a .ron file by path, and checks that it builds.
+    pub fn new(arg: &str) -> Result<Loaded, Failure> {
+        let loaded = Loaded {
+            scenario: mopl_scenarios::load(arg).map_err(|e| e.to_string())?,
+            registry: Registry::with_defaults(),
+        };
+        loaded.build()?;
+        Ok(loaded)
+    }
+
+    /// A fresh problem, sampler, metric and planner: the collision counters start at 0.
+    pub fn build(&self) -> Result<Built, Failure> {
+        self.scenario
+            .build(&self.registry)
+            .map_err(|e| e.to_string())
+    }
+
+    /// The scenario's name, as plan files record it.
+    pub fn name(&self) -> &str {
+        self.scenario.name()
+    }
+}
+
+/// The time budget: `--timeout` when given (finite and > 0), else the scenario's.
+pub fn time_budget(arg: Option<f64>, built: &Built) -> Result<Duration, Failure> {
+    match arg {
+        None => Ok(built.timeout),
+        Some(s) if s.is_finite() && s > 0.0 => {
+            Duration::try_from_secs_f64(s).map_err(|e| format!("--timeout {s}: {e}"))
+        }
+        Some(s) => Err(format!(
+            "--timeout must be a number of seconds > 0, got {s}"
+        )),
+    }
+}
+
+/// One planning run of `built` with `seed`.
+pub fn run(built: &Built, timeout: Duration, seed: u64) -> Outcome {
+    built.planner.plan(&PlanContext {
+        problem: &built.problem,
+        sampler: &*built.sampler,
+        metric: &*built.metric,
+        termination: Termination {
+            time_limit: Some(timeout),
+            max_iterations: None,
+            max_vertices: Some(MAX_VERTICES),
+        },
+        seed,
+    })
+}
+
+/// Why a run ended, in words.
+pub fn describe(kind: OutcomeKind, timeout: Duration) -> String {
+    match kind {
+        OutcomeKind::Solved => "solved".into(),
+        OutcomeKind::TimedOut => format!("no plan within {} s", timeout.as_secs_f64()),
+        OutcomeKind::IterationLimit => "no plan within the iteration cap".into(),
+        OutcomeKind::VertexLimit => format!("no plan within {MAX_VERTICES} vertices"),
+    }
+}
+
+fn summary(s: &PlanStats, solved: bool) -> String {
+    let mut lines = vec![
+        format!("  time             {:.3} s", s.total_s),
+        format!("  iterations       {}", s.iterations),
+        format!("  vertices         {}", s.vertices),
+    ];
+    if solved {
+        lines.push(format!("  path vertices    {}", s.path_vertices));
+        lines.push(format!("  path length      {:.3} m", s.path_length_m));
+        lines.push(format!(
+            "  primitives       {} transits, {} pushes, {} transfers",
+            s.transits, s.pushes, s.transfers
+        ));
+    }
+    lines.join("\n")
+}
+
+/// What `mopl plan` was asked.
+pub struct PlanArgs {
+    /// Scenario name or path.
+    pub scenario: String,
+    /// Seed.
+    pub seed: u64,
+    /// Time budget [s].
+    pub timeout: Option<f64>,
+    /// Plan file to write.
+    pub out: Option<PathBuf>,
+    /// Picture to write.
+    pub svg: Option<PathBuf>,
+}
+
+/// `mopl plan`: exit 0 with a plan, 1 without.
+pub fn plan(a: &PlanArgs) -> Result<ExitCode, Failure> {
+    let loaded = Loaded::new(&a.scenario)?;
+    let built = loaded.build()?;
+    let timeout = time_budget(a.timeout, &built)?;
+    let outcome = run(&built, timeout, a.seed);
+    let planner = built.planner.name();
+    println!(
+        "{}: {} (planner {planner}, seed {})",
+        loaded.name(),
+        describe(outcome.kind, timeout),
+        a.seed
+    );
+    println!("{}", summary(&outcome.stats, outcome.solved()));
+    let plan = outcome.trajectory.as_ref().filter(|_| outcome.solved());
+    if let Some(path) = &a.out {
+        match plan {
+            Some(t) => {
+                PlanFile::new(loaded.name(), planner, a.seed, t.clone())
+                    .write(path)
+                    .map_err(|e| format!("{}: cannot write the plan: {e}", path.display()))?;
+                println!("plan written to {}", path.display());
+            }
+            None => eprintln!("no plan, so {} was not written", path.display()),
+        }
+    }
+    if let Some(path) = &a.svg {
+        std::fs::write(path, svg::render(&built.problem, plan))
+            .map_err(|e| format!("{}: cannot write the picture: {e}", path.display()))?;
+        println!("picture written to {}", path.display());
+    }
+    Ok(if plan.is_some() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
+/// `mopl validate`: exit 0 when the plan is valid, 1 when not.
+pub fn validate(scenario: &str, plan_path: &Path) -> Result<ExitCode, Failure> {
+    let loaded = Loaded::new(scenario)?;
+    let plan = PlanFile::read(plan_path).map_err(|e| e.to_string())?;
+    if plan.scenario != loaded.name() {
+        eprintln!(
+            "warning: {} was made for scenario `{}`, checking it against `{}`",
+            plan_path.display(),
+            plan.scenario,
+            loaded.name()
+        );
+    }
+    let built = loaded.build()?;
+    match check(
+        &built.problem,
+        &plan.trajectory,
+        &ValidationOptions::default(),
+    ) {
+        Ok(r) => {
+            println!("valid: {} segments, {} checks", r.segments, r.checks);
+            Ok(ExitCode::SUCCESS)
+        }
+        Err(v) => {
+            println!("invalid: {v}");
+            Ok(ExitCode::from(1))
+        }
+    }
+}

@@ -1,0 +1,545 @@
+//! A top view of a scenario and its plan as SVG: supports, obstacles, objects at the start and at
+//! the end, object goals, and the tool's path coloured by contact state (as Fig. 7 of the paper).
+//!
+//! Pure string building: world x to the right, world y up (the SVG y axis is flipped by hand).
+
+use std::fmt::Write;
+
+use mopl_core::goal::CoordGoal;
+use mopl_core::{Contact, Iso3, Problem, Trajectory};
+
+use super::footprint::Footprint;
+
+/// Width and height of the drawing area in pixels, before the legend.
+const CANVAS: f64 = 720.0;
+/// Space around the drawing [px].
+const PAD: f64 = 30.0;
+/// Width of the legend column [px].
+const LEGEND_W: f64 = 190.0;
+const TRANSIT: &str = "#1f5fd6";
+const TRANSFER: &str = "#d62728";
+const OBSTACLE: &str = "#6b6b6b";
+const OBJECT: &str = "#e69b00";
+const ROBOT: &str = "#2ca02c";
+/// Darker than the objects, so a dashed goal shows on an object that reached it.
+const GOAL: &str = "#5a3d00";
+
+/// Maps world metres to SVG pixels, y flipped.
+struct View {
+    min_x: f64,
+    max_y: f64,
+    scale: f64,
+}
+
+impl View {
+    fn x(&self, x: f64) -> f64 {
+        PAD + (x - self.min_x) * self.scale
+    }
+
+    fn y(&self, y: f64) -> f64 {
+        PAD + (self.max_y - y) * self.scale
+    }
+
+    fn point(&self, (x, y): (f64, f64)) -> String {
+        format!("{:.2},{:.2}", self.x(x), self.y(y))
+    }
+
+    /// An SVG element for a footprint with the given style attributes.
+    fn footprint(&self, f: &Footprint, style: &str) -> String {
+        match f {
+            Footprint::Circle { x, y, r } => format!(
+                "<circle cx=\"{:.2}\" cy=\"{:.2}\" r=\"{:.2}\" {style}/>\n",
+                self.x(*x),
+                self.y(*y),
+                r * self.scale
+            ),
+            Footprint::Polygon(pts) => {
+                let pts: Vec<String> = pts.iter().map(|&p| self.point(p)).collect();
+                format!("<polygon points=\"{}\" {style}/>\n", pts.join(" "))
+            }
+        }
+    }
+}
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// The tool's (x, y) along every segment; each piece is subdivided a little so that curved tool
+/// paths of arms look curved, while straight ones stay light.
+fn tool_paths(problem: &Problem, plan: &Trajectory) -> Vec<(Contact, Vec<(f64, f64)>)> {
+    let robot = &*problem.robot;
+    let xy = |q: &[f64]| {
+        let t = robot.tool_pose(q).translation.vector;
+        (t.x, t.y)
+    };
+    plan.segments
+        .iter()
+        .map(|s| {
+            let mut pts = vec![xy(&s.start().robot)];
+            for w in s.waypoints.windows(2) {
+                let n = (w[0].max_delta(&w[1]) / (4.0 * problem.resolution))
+                    .ceil()
+                    .clamp(1.0, 16.0) as usize;
+                for k in 1..=n {
+                    pts.push(xy(&w[0].lerp(&w[1], k as f64 / n as f64).robot));
+                }
+            }
+            (s.contact, pts)
+        })
+        .collect()
+}
+
+/// The footprints of an object's goal: a dashed outline where x and y are fixed, a dashed
+/// rectangle where both are ranges, nothing where either is free.
+fn goal_footprint(problem: &Problem, i: usize) -> Option<Footprint> {
+    let g = problem.goal.objects.get(i)?;
+    let shape = &problem.objects[i].shape;
+    match (g.coords[0], g.coords[1]) {
+        (CoordGoal::Fixed(x), CoordGoal::Fixed(y)) => {
+            let yaw = match g.coords[3] {
+                CoordGoal::Fixed(a) => a,
+                _ => 0.0,
+            };
+            let pose = mopl_core::ObjectPose::new(x, y, 0.0, yaw).isometry();
+            Some(Footprint::of(shape, &pose))
+        }
+        (CoordGoal::Range(x0, x1), CoordGoal::Range(y0, y1)) => Some(Footprint::Polygon(vec![
+            (x0, y0),
+            (x1, y0),
+            (x1, y1),
+            (x0, y1),
+        ])),
+        _ => None,
+    }
+}
+
+/// A "nice" scale-bar length: 1, 2 or 5 × 10^k metres, about a fifth of `span`.
+fn scale_bar_length(span: f64) -> f64 {
+    let target = (span / 5.0).max(1e-9);
+    let p = 10f64.powf(target.log10().floor());
+    [5.0, 2.0, 1.0]
+        .into_iter()
+        .map(|m| m * p)
+        .find(|&l| l <= target)
+        .unwrap_or(p)
+}
+
+/// The picture of `problem` and, when given, of `plan`, as an SVG document.
+pub fn render(problem: &Problem, plan: Option<&Trajectory>) -> String {
+    let obstacles: Vec<(String, Footprint)> = problem
+        .world
+        .obstacles()
+        .map(|(n, p, s)| (n.to_owned(), Footprint::of(s, p)))
+        .collect();
+    let object_at = |poses: &[mopl_core::ObjectPose]| -> Vec<Footprint> {
+        problem
+            .objects
+            .iter()
+            .zip(poses)
+            .map(|(o, p)| Footprint::of(&o.shape, &p.isometry()))
+            .collect()
+    };
+    let starts = object_at(&problem.start.objects);
+    let ends = plan
+        .and_then(Trajectory::end)
+        .map(|c| object_at(&c.objects))
+        .unwrap_or_default();
+    let goals: Vec<Footprint> = (0..problem.objects.len())
+        .filter_map(|i| goal_footprint(problem, i))
+        .collect();
+    let mut link_poses = vec![Iso3::identity(); problem.robot.links().len()];
+    problem
+        .robot
+        .link_poses(&problem.start.robot, &mut link_poses);
+    let robot_start: Vec<Footprint> = problem
+        .robot
+        .links()
+        .iter()
+        .zip(&link_poses)
+        .flat_map(|(l, lp)| {
+            l.shapes
+                .iter()
+                .map(move |(p, s)| Footprint::of(s, &(lp * p)))
+        })
+        .collect();
+    let paths = plan.map(|p| tool_paths(problem, p)).unwrap_or_default();
+    let supports: Vec<Footprint> = problem
+        .supports
+        .iter()
+        .map(|s| {
+            Footprint::Polygon(vec![
+                (s.x.0, s.y.0),
+                (s.x.1, s.y.0),
+                (s.x.1, s.y.1),
+                (s.x.0, s.y.1),
+            ])
+        })
+        .collect();
+
+    // The view holds everything drawn.
+    let mut b = (
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+    );
+    let mut grow = |(x0, y0, x1, y1): (f64, f64, f64, f64)| {
+        b = (b.0.min(x0), b.1.min(y0), b.2.max(x1), b.3.max(y1));
+    };
+    let all_fp = supports
+        .iter()
+        .chain(obstacles.iter().map(|(_, f)| f))
+        .chain(&starts)
+        .chain(&ends)
+        .chain(&goals)
+        .chain(&robot_start);
+    all_fp.for_each(|f| grow(f.bounds()));
+    paths
+        .iter()
+        .flat_map(|(_, p)| p)
+        .for_each(|&(x, y)| grow((x, y, x, y)));
+    if !(b.0.is_finite() && b.1.is_finite() && b.2 > b.0 && b.3 > b.1) {
+        b = (-1.0, -1.0, 1.0, 1.0);
+    }
+    let (w, h) = (b.2 - b.0, b.3 - b.1);
+    let view = View {
+        min_x: b.0,
+        max_y: b.3,
+        scale: CANVAS / w.max(h),
+    };
+    let (draw_w, draw_h) = (w * view.scale, h * view.scale);
+    let width = draw_w + 2.0 * PAD + LEGEND_W;
+    let height = (draw_h + 2.0 * PAD + 40.0).max(300.0);
+
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{width:.0}\" height=\"{height:.0}\" \
+         viewBox=\"0 0 {width:.0} {height:.0}\" font-family=\"sans-serif\" font-size=\"12\">"
+    );
+    let _ = writeln!(s, "<title>{}</title>", escape(&problem.name));
+    s.push_str("<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n");
+    for f in &supports {
+        s += &view.footprint(f, "fill=\"#f4f4f4\" stroke=\"#b0b0b0\" stroke-width=\"1\"");
+    }
+    for (name, f) in &obstacles {
+        s += &view.footprint(f, &format!("fill=\"{OBSTACLE}\" fill-opacity=\"0.8\""));
+        let _ = writeln!(s, "<!-- obstacle {} -->", escape(name).replace("--", "- -"));
+    }
+    for f in &starts {
+        s += &view.footprint(
+            f,
+            &format!("fill=\"{OBJECT}\" fill-opacity=\"0.25\" stroke=\"none\""),
+        );
+    }
+    for f in &ends {
+        s += &view.footprint(
+            f,
+            &format!("fill=\"{OBJECT}\" stroke=\"#7a5200\" stroke-width=\"1\""),
+        );
+    }
+    for f in &robot_start {
+        s += &view.footprint(
+            f,
+            &format!("fill=\"{ROBOT}\" fill-opacity=\"0.3\" stroke=\"{ROBOT}\""),
+        );
+    }
+    // Goals over the objects, so a goal that is reached still shows.
+    for f in &goals {
+        s += &view.footprint(
+            f,
+            &format!(
+                "fill=\"none\" stroke=\"{GOAL}\" stroke-width=\"1.5\" stroke-dasharray=\"5 3\""
+            ),
+        );
+    }
+    // One <path> per segment: the test and readers count on it. Transits first, so a transit
+    // that retraces a push does not hide it.
+    let (transits, contacts): (Vec<_>, Vec<_>) =
+        paths.iter().partition(|(c, _)| *c == Contact::Free);
+    for (contact, pts) in transits.into_iter().chain(contacts) {
+        let colour = if *contact == Contact::Free {
+            TRANSIT
+        } else {
+            TRANSFER
+        };
+        let d: Vec<String> = pts.iter().map(|&p| view.point(p)).collect();
+        let _ = writeln!(
+            s,
+            "<path d=\"M{}\" fill=\"none\" stroke=\"{colour}\" stroke-width=\"2\" \
+             stroke-linejoin=\"round\"/>",
+            d.join(" L")
+        );
+    }
+    if let Some(plan) = plan {
+        let robot = &*problem.robot;
+        let vertices = plan
+            .start()
+            .into_iter()
+            .chain(plan.segments.iter().flat_map(|s| &s.waypoints[1..]));
+        for c in vertices {
+            let t = robot.tool_pose(&c.robot).translation.vector;
+            let _ = writeln!(
+                s,
+                "<circle cx=\"{:.2}\" cy=\"{:.2}\" r=\"2.5\" fill=\"black\"/>",
+                view.x(t.x),
+                view.y(t.y)
+            );
+        }
+    }
+    legend(&mut s, &view, draw_w, draw_h, w.max(h));
+    // A caption as under Fig. 7 of the paper.
+    let caption = match plan {
+        Some(p) => format!(
+            "{}: {} path vertices, tool path {:.2} m",
+            problem.name,
+            p.vertex_count(),
+            p.tool_length(&*problem.robot, problem.resolution)
+        ),
+        None => format!("{}: no plan", problem.name),
+    };
+    let _ = writeln!(
+        s,
+        "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"end\">{}</text>",
+        PAD + draw_w,
+        draw_h + PAD + 29.0,
+        escape(&caption)
+    );
+    s.push_str("</svg>\n");
+    s
+}
+
+/// The legend to the right of the drawing and a scale bar under it.
+fn legend(s: &mut String, view: &View, draw_w: f64, draw_h: f64, span: f64) {
+    enum Symbol {
+        Line(&'static str),
+        Dot,
+        Square(String),
+    }
+    let entries = [
+        (Symbol::Line(TRANSIT), "transit"),
+        (Symbol::Line(TRANSFER), "push / transfer"),
+        (Symbol::Dot, "path vertex"),
+        (Symbol::Square(format!("fill=\"{OBSTACLE}\"")), "obstacle"),
+        (
+            Symbol::Square(format!("fill=\"{OBJECT}\" fill-opacity=\"0.25\"")),
+            "object at start",
+        ),
+        (
+            Symbol::Square(format!("fill=\"{OBJECT}\" stroke=\"#7a5200\"")),
+            "object at end",
+        ),
+        (
+            Symbol::Square(format!(
+                "fill=\"none\" stroke=\"{GOAL}\" stroke-dasharray=\"5 3\""
+            )),
+            "object goal",
+        ),
+        (
+            Symbol::Square(format!("fill=\"{ROBOT}\" fill-opacity=\"0.3\"")),
+            "robot at start",
+        ),
+        (
+            Symbol::Square("fill=\"#f4f4f4\" stroke=\"#b0b0b0\"".into()),
+            "support",
+        ),
+    ];
+    let x = draw_w + 2.0 * PAD;
+    for (k, (symbol, label)) in entries.iter().enumerate() {
+        let y = PAD + 10.0 + 22.0 * k as f64;
+        let _ = match symbol {
+            Symbol::Line(colour) => writeln!(
+                s,
+                "<line x1=\"{x:.1}\" y1=\"{y:.1}\" x2=\"{:.1}\" y2=\"{y:.1}\" \
+                 stroke=\"{colour}\" stroke-width=\"2\"/>",
+                x + 24.0
+            ),
+            Symbol::Dot => writeln!(
+                s,
+                "<circle cx=\"{:.1}\" cy=\"{y:.1}\" r=\"2.5\" fill=\"black\"/>",
+                x + 12.0
+            ),
+            Symbol::Square(style) => writeln!(
+                s,
+                "<rect x=\"{:.1}\" y=\"{:.1}\" width=\"14\" height=\"14\" {style}/>",
+                x + 5.0,
+                y - 7.0
+            ),
+        };
+        let _ = writeln!(
+            s,
+            "<text x=\"{:.1}\" y=\"{:.1}\">{label}</text>",
+            x + 34.0,
+            y + 4.0
+        );
+    }
+    let len = scale_bar_length(span);
+    let (x0, y0) = (PAD, draw_h + PAD + 25.0);
+    let x1 = x0 + len * view.scale;
+    let _ = writeln!(
+        s,
+        "<line x1=\"{x0:.1}\" y1=\"{y0:.1}\" x2=\"{x1:.1}\" y2=\"{y0:.1}\" \
+         stroke=\"black\" stroke-width=\"2\"/>\n<text x=\"{:.1}\" y=\"{:.1}\">{len} m</text>",
+        x1 + 6.0,
+        y0 + 4.0
+    );
+}
+
+#[cfg(test)]
+mod tests {
+    use std::sync::Arc;
+
+    use mopl_core::goal::{Goal, ObjectGoal};
+    use mopl_core::problem::ProblemParts;
+    use mopl_core::{Config, Object, ObjectPose, PrimitiveKind, Segment, Shape, Support, Vec3};
+    use mopl_robots::planar::{PlanarBase, PlanarBaseParams};
+
+    use super::*;
+
+    fn problem() -> Problem {
+        let robot = PlanarBase::new(PlanarBaseParams {
+            x: (-2.5, 2.5),
+            y: (-2.5, 2.5),
+            yaw: None,
+            z: 0.5,
+            body: Shape::Sphere { radius: 0.2 },
+        })
+        .unwrap();
+        let cyl = Shape::Cylinder {
+            radius: 0.2,
+            half_height: 0.25,
+        };
+        Problem::new(ProblemParts {
+            name: "a <small> & test".into(),
+            robot: Arc::new(robot),
+            obstacles: vec![(
+                "box".into(),
+                Iso3::new(Vec3::new(-1.0, 0.0, 0.5), Vec3::new(0.0, 0.0, 0.3)),
+                Shape::Cuboid {
+                    half_extents: [0.5, 0.5, 0.5],
+                },
+            )],
+            objects: vec![
+                Object {
+                    name: "a".into(),
+                    shape: cyl.clone(),
+                },
+                Object {
+                    name: "b".into(),
+                    shape: cyl,
+                },
+            ],
+            supports: vec![Support {
+                name: "floor".into(),
+                x: (-2.5, 2.5),
+                y: (-2.5, 2.5),
+                z: 0.5,
+            }],
+            sampling_box: None,
+            primitives: vec![],
+            start: Config {
+                robot: vec![1.9, 1.9],
+                objects: vec![
+                    ObjectPose::new(0.8, -0.1, 0.5, 0.0),
+                    ObjectPose::new(-1.5, -1.5, 0.5, 0.0),
+                ],
+            },
+            goal: Goal {
+                robot: vec![CoordGoal::Fixed(0.0), CoordGoal::Fixed(0.0)],
+                objects: vec![ObjectGoal::FREE, ObjectGoal::at(-0.9, -0.9, 0.5)],
+                tolerance: 1e-3,
+            },
+            resolution: 0.05,
+        })
+        .unwrap()
+    }
+
+    fn plan(p: &Problem) -> Trajectory {
+        let a = p.start.clone();
+        let mut b = a.clone();
+        b.robot = vec![0.8, 0.31];
+        let mut c = b.clone();
+        c.robot = vec![0.8, 0.0];
+        c.objects[0] = ObjectPose::new(0.8, -0.41, 0.5, 0.0);
+        let mut d = c.clone();
+        d.robot = vec![0.0, 0.0];
+        Trajectory {
+            segments: vec![
+                Segment::line(
+                    "transit",
+                    PrimitiveKind::Transit,
+                    Contact::Free,
+                    a,
+                    b.clone(),
+                ),
+                Segment::line(
+                    "push",
+                    PrimitiveKind::Transfer,
+                    Contact::Push { object: 0 },
+                    b.clone(),
+                    c.clone(),
+                ),
+                Segment {
+                    primitive: "transit".into(),
+                    kind: PrimitiveKind::Transit,
+                    contact: Contact::Free,
+                    waypoints: vec![c, b, d],
+                },
+            ],
+        }
+    }
+
+    #[test]
+    fn svg_is_well_formed_ish_with_one_path_per_segment() {
+        let p = problem();
+        let t = plan(&p);
+        let svg = render(&p, Some(&t));
+        assert!(svg.starts_with("<svg"), "{svg}");
+        assert!(svg.trim_end().ends_with("</svg>"));
+        assert_eq!(svg.matches("<path ").count(), t.segments.len());
+        assert_eq!(
+            svg.matches(TRANSFER).count(),
+            2,
+            "one push path and its legend line"
+        );
+        // Every vertex of the path is a black dot (plus the legend's).
+        let dots = svg.matches("fill=\"black\"/>").count();
+        assert_eq!(dots, t.vertex_count() + 1);
+        assert!(svg.contains("a &lt;small&gt; &amp; test"));
+        assert!(
+            svg.contains("stroke-dasharray"),
+            "the fixed goal is drawn dashed"
+        );
+        assert!(!svg.contains("NaN") && !svg.contains("inf"));
+    }
+
+    #[test]
+    fn without_a_plan_there_is_no_path() {
+        let p = problem();
+        let svg = render(&p, None);
+        assert_eq!(svg.matches("<path ").count(), 0);
+        assert!(svg.contains("<polygon"), "the obstacle is drawn");
+    }
+
+    #[test]
+    fn y_axis_points_up() {
+        let v = View {
+            min_x: -1.0,
+            max_y: 1.0,
+            scale: 10.0,
+        };
+        assert!(v.y(1.0) < v.y(-1.0));
+        assert!(v.x(1.0) > v.x(-1.0));
+    }
+
+    #[test]
+    fn scale_bar_is_round() {
+        assert_eq!(scale_bar_length(5.6), 1.0);
+        assert_eq!(scale_bar_length(12.0), 2.0);
+        assert_eq!(scale_bar_length(0.6), 0.1);
+    }
+}

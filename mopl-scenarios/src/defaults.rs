@@ -1,0 +1,58 @@
+//! The factories of the plugins that ship with mopl, registered by
+//! [`Registry::with_defaults`](crate::Registry::with_defaults).
+
+use std::sync::Arc;
+
+use mopl_planners::{Mopl, MoplParams, MoplSampler, MoplSamplerParams, SummedMetric};
+use mopl_primitives::{Push, PushParams, Transit, TransitParams};
+use mopl_robots::{PlanarBase, PlanarBaseParams, RobotError};
+
+use crate::error::{PluginError, RegistryError};
+use crate::registry::Registry;
+
+/// Registers every default plugin into `r`.
+pub(crate) fn register(r: &mut Registry) -> Result<(), RegistryError> {
+    r.register_robot("planar_base", |params, _ctx| {
+        let p: PlanarBaseParams = params.parse()?;
+        let robot = PlanarBase::new(p).map_err(robot_error)?;
+        Ok(Arc::new(robot))
+    })?;
+    r.register_primitive("transit", |params, ctx| {
+        let p: TransitParams = params.parse()?;
+        Ok(Box::new(Transit::new(ctx.name.clone(), p)))
+    })?;
+    r.register_primitive("push", |params, ctx| {
+        let p: PushParams = params.parse()?;
+        // The nested transit reaches the pushing pose; its segments are labelled `transit`.
+        let transit = Transit::new("transit", TransitParams::default());
+        Ok(Box::new(Push::new(ctx.name.clone(), p, transit)?))
+    })?;
+    r.register_sampler("mopl", |params, ctx| {
+        let p: MoplSamplerParams = params.parse()?;
+        Ok(Box::new(MoplSampler::new(ctx.name.clone(), p)?))
+    })?;
+    r.register_metric("summed", |params, ctx| {
+        Ok(Box::new(SummedMetric::new(
+            ctx.name.clone(),
+            params.parse()?,
+        )?))
+    })?;
+    r.register_planner("mopl", |params, ctx| {
+        let p: MoplParams = params.parse()?;
+        Ok(Box::new(Mopl::new(ctx.name.clone(), p)?))
+    })?;
+    Ok(())
+}
+
+/// Robot errors name the field at fault; keep it so the error points at it.
+fn robot_error(e: RobotError) -> PluginError {
+    let field = match &e {
+        RobotError::BadLimits { joint, .. } => Some(joint.clone()),
+        RobotError::NotPositive { field, .. } => Some(field.clone()),
+        _ => None,
+    };
+    PluginError::Invalid {
+        field,
+        message: e.to_string(),
+    }
+}

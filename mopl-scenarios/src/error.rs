@@ -1,0 +1,259 @@
+//! Errors of this crate: scenario errors that point into the file (origin, line, column, spec
+//! path, what was expected), plugin factory errors, and registry errors.
+
+use std::fmt;
+use std::path::PathBuf;
+
+use mopl_core::CoreError;
+use thiserror::Error;
+
+use crate::registry::PluginKind;
+use crate::suggest::{did_you_mean, one_of};
+
+/// A place in a scenario file: `origin:line:column: path`.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Location {
+    /// The file name given to the loader (a bundled scenario's is `NAME.ron`).
+    pub origin: String,
+    /// 1-based line.
+    pub line: usize,
+    /// 1-based column, in characters.
+    pub column: usize,
+    /// The spec path, such as `objects[2].shape.radius`; `Scenario` for the top level.
+    pub path: String,
+}
+
+impl fmt::Display for Location {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{}:{}:{}: {}",
+            self.origin, self.line, self.column, self.path
+        )
+    }
+}
+
+/// What can go wrong while loading or building a scenario. Every variant about the file's
+/// contents carries its [`Location`] (boxed, to keep `Result`s small).
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum ScenarioError {
+    /// The text is not RON, or a value has the wrong type or shape.
+    #[error("{at}: {message}")]
+    Parse {
+        /// Where.
+        at: Box<Location>,
+        /// What was expected and what was found.
+        message: String,
+    },
+    /// A field name that the struct does not have.
+    #[error("{at}: unknown field `{found}`, expected {}{}", one_of(.expected), did_you_mean(.suggestion))]
+    UnknownField {
+        /// Where.
+        at: Box<Location>,
+        /// The name written.
+        found: String,
+        /// The fields the struct has.
+        expected: Vec<String>,
+        /// The nearest expected field, if plausible.
+        suggestion: Option<String>,
+    },
+    /// An enum variant (such as a shape kind) that does not exist.
+    #[error("{at}: unknown variant `{found}`, expected {}{}", one_of(.expected), did_you_mean(.suggestion))]
+    UnknownVariant {
+        /// Where.
+        at: Box<Location>,
+        /// The name written.
+        found: String,
+        /// The variants there are.
+        expected: Vec<String>,
+        /// The nearest variant, if plausible.
+        suggestion: Option<String>,
+    },
+    /// A plugin kind that is not registered.
+    #[error("{at}: unknown {kind} kind `{name}`, expected {}{}", one_of(.known), did_you_mean(.suggestion))]
+    UnknownPlugin {
+        /// Where.
+        at: Box<Location>,
+        /// Robot, primitive, …
+        kind: PluginKind,
+        /// The name written.
+        name: String,
+        /// The registered names of that kind.
+        known: Vec<String>,
+        /// The nearest registered name, if plausible.
+        suggestion: Option<String>,
+    },
+    /// A value that parses but is not acceptable (a negative radius, a vector of the wrong
+    /// length, a duplicate name, …).
+    #[error("{at}: expected {expected}, found {found}")]
+    Invalid {
+        /// Where.
+        at: Box<Location>,
+        /// What would have been acceptable.
+        expected: String,
+        /// What the file says.
+        found: String,
+    },
+    /// A plugin's factory refused its parameters.
+    #[error("{at}: {kind} `{name}`: {message}")]
+    Plugin {
+        /// Where.
+        at: Box<Location>,
+        /// Robot, primitive, …
+        kind: PluginKind,
+        /// The plugin's kind name in the file.
+        name: String,
+        /// The plugin's explanation.
+        message: String,
+    },
+    /// The assembled problem is inconsistent (for example the start is in collision).
+    #[error("{at}: {source}")]
+    Problem {
+        /// The part of the file most likely at fault.
+        at: Box<Location>,
+        /// What the core found.
+        source: CoreError,
+    },
+    /// The scenario file could not be read.
+    #[error("{}: cannot read the scenario file: {source}", .path.display())]
+    Read {
+        /// The path given.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// Neither a bundled scenario nor an existing file.
+    #[error("`{}` is neither a bundled scenario nor an existing file; bundled scenarios: {}", .path.display(), one_of(.bundled))]
+    NotFound {
+        /// The argument, taken as a path.
+        path: PathBuf,
+        /// The bundled scenario names.
+        bundled: Vec<String>,
+    },
+}
+
+impl ScenarioError {
+    /// The place in the file, when the error is about the file's contents.
+    pub fn location(&self) -> Option<&Location> {
+        match self {
+            ScenarioError::Parse { at, .. }
+            | ScenarioError::UnknownField { at, .. }
+            | ScenarioError::UnknownVariant { at, .. }
+            | ScenarioError::UnknownPlugin { at, .. }
+            | ScenarioError::Invalid { at, .. }
+            | ScenarioError::Plugin { at, .. }
+            | ScenarioError::Problem { at, .. } => Some(at),
+            ScenarioError::Read { .. } | ScenarioError::NotFound { .. } => None,
+        }
+    }
+}
+
+/// What a plugin factory returns when it cannot build its plugin.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum PluginError {
+    /// The parameters do not deserialize into the plugin's parameter type (made by
+    /// [`crate::Params::parse`]).
+    #[error("{error} (at byte {offset})")]
+    Params {
+        /// Byte offset of the error in the text the parameters were read from.
+        offset: usize,
+        /// ron's description.
+        error: ron::Error,
+    },
+    /// The parameters are well formed but not acceptable.
+    #[error("{message}")]
+    Invalid {
+        /// The parameter at fault, if known (a field of the plugin's parameters).
+        field: Option<String>,
+        /// The explanation.
+        message: String,
+    },
+}
+
+impl PluginError {
+    /// An error about one named parameter.
+    pub fn field(field: impl Into<String>, message: impl Into<String>) -> Self {
+        PluginError::Invalid {
+            field: Some(field.into()),
+            message: message.into(),
+        }
+    }
+
+    /// An error from a message such as `stand_off must be > 0, got -1`: when the message starts
+    /// with an identifier followed by a space, that identifier is taken as the parameter at fault
+    /// (the error then points at it if the file writes it; otherwise at the parameters).
+    pub fn from_message(message: impl Into<String>) -> Self {
+        let message = message.into();
+        let head = message
+            .trim_start_matches('`')
+            .split([' ', '`'])
+            .next()
+            .unwrap_or("");
+        let is_field = !head.is_empty()
+            && head.len() < message.len()
+            && head
+                .chars()
+                .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_');
+        PluginError::Invalid {
+            field: is_field.then(|| head.to_string()),
+            message,
+        }
+    }
+}
+
+impl From<String> for PluginError {
+    fn from(message: String) -> Self {
+        PluginError::from_message(message)
+    }
+}
+
+/// Errors of the [`crate::Registry`].
+#[derive(Debug, Error, Clone, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum RegistryError {
+    /// A factory of that kind is already registered under that name.
+    #[error("a {kind} named `{name}` is already registered")]
+    Duplicate {
+        /// Robot, primitive, …
+        kind: PluginKind,
+        /// The name.
+        name: String,
+    },
+    /// A registered name must not be empty.
+    #[error("a {kind} cannot be registered under an empty name")]
+    EmptyName {
+        /// Robot, primitive, …
+        kind: PluginKind,
+    },
+    /// No factory of that kind has that name.
+    #[error("unknown {kind} kind `{name}`, expected {}{}", one_of(.known), did_you_mean(.suggestion))]
+    Unknown {
+        /// Robot, primitive, …
+        kind: PluginKind,
+        /// The name asked for.
+        name: String,
+        /// The registered names of that kind.
+        known: Vec<String>,
+        /// The nearest registered name, if plausible.
+        suggestion: Option<String>,
+    },
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn field_is_guessed_from_leading_identifier() {
+        let f = |m: &str| match PluginError::from_message(m) {
+            PluginError::Invalid { field, .. } => field,
+            PluginError::Params { .. } => unreachable!(),
+        };
+        assert_eq!(f("stand_off must be > 0").as_deref(), Some("stand_off"));
+        assert_eq!(f("`body` must be a finite number").as_deref(), Some("body"));
+        assert_eq!(f("The thing broke"), None);
+        assert_eq!(f("broken"), None);
+    }
+}
