@@ -21,26 +21,26 @@ use crate::{CoreError, Iso3, Point3};
 pub enum Shape {
     /// A ball.
     Sphere {
-        /// Radius [m].
+        /// Radius (m).
         radius: f64,
     },
     /// A box given by its half extents.
     Cuboid {
-        /// Half extents along x, y, z [m].
+        /// Half extents along x, y, z (m).
         half_extents: [f64; 3],
     },
     /// An upright cylinder.
     Cylinder {
-        /// Radius [m].
+        /// Radius (m).
         radius: f64,
-        /// Half height [m].
+        /// Half height (m).
         half_height: f64,
     },
     /// An upright capsule (the half height excludes the caps).
     Capsule {
-        /// Radius [m].
+        /// Radius (m).
         radius: f64,
-        /// Half height of the straight part [m].
+        /// Half height of the straight part (m).
         half_height: f64,
     },
     /// The convex hull of points.

@@ -25,7 +25,7 @@ pub mod validate;
 pub use collision::{BodyId, CollisionWorld, Shape};
 pub use error::CoreError;
 pub use goal::{CoordGoal, Goal, ObjectGoal};
-pub use metric::{Direction, Metric, Query, VertexView};
+pub use metric::{Direction, Metric, Query, ToolBox, VertexView};
 pub use nn::{LinearScan, NearestIndex};
 pub use planner::{PlanContext, Planner};
 pub use primitive::{Primitive, PrimitiveKind, PropagateCtx, Propagation};

@@ -33,6 +33,40 @@ pub struct Query {
     pub direction: Direction,
 }
 
+/// An axis-aligned box holding the tool positions of a group of vertices.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ToolBox {
+    /// Lower corner.
+    pub min: [f64; 3],
+    /// Upper corner.
+    pub max: [f64; 3],
+}
+
+impl ToolBox {
+    /// The box of one point.
+    pub fn point(p: [f64; 3]) -> ToolBox {
+        ToolBox { min: p, max: p }
+    }
+
+    /// Grows the box to hold `p`.
+    pub fn include(&mut self, p: [f64; 3]) {
+        for ((lo, hi), v) in self.min.iter_mut().zip(&mut self.max).zip(p) {
+            *lo = lo.min(v);
+            *hi = hi.max(v);
+        }
+    }
+
+    /// Euclidean distance from `p` to the box (0 inside).
+    pub fn distance_to(&self, p: &crate::Vec3) -> f64 {
+        let mut d2 = 0.0;
+        for k in 0..3 {
+            let e = (self.min[k] - p[k]).max(p[k] - self.max[k]).max(0.0);
+            d2 += e * e;
+        }
+        d2.sqrt()
+    }
+}
+
 /// A distance ρ on X. Need not be symmetric (moving objects costs travel), must be ≥ 0 and 0
 /// between identical configurations.
 pub trait Metric: Send + Sync {
@@ -40,11 +74,12 @@ pub trait Metric: Send + Sync {
     fn name(&self) -> &str;
     /// ρ(vertex, query) in the query's direction.
     fn distance(&self, v: VertexView, q: &Query) -> f64;
-    /// A lower bound of `distance` over every vertex whose object poses are `objects`, whatever
-    /// its robot configuration. Indexes group vertices by object poses and skip groups whose
-    /// bound exceeds the best distance found. 0 is always correct.
-    fn objects_lower_bound(&self, objects: &[ObjectPose], q: &Query) -> f64 {
-        let _ = (objects, q);
+    /// A lower bound of `distance` over every vertex whose object poses are `objects` and whose
+    /// tool position lies in `tools`, whatever its robot configuration. Indexes group vertices
+    /// by object poses and skip groups whose bound exceeds the best distance found. 0 is always
+    /// correct.
+    fn group_lower_bound(&self, objects: &[ObjectPose], tools: &ToolBox, q: &Query) -> f64 {
+        let _ = (objects, tools, q);
         0.0
     }
 

@@ -25,13 +25,13 @@ impl Space {
 /// Objects stand upright on supports or are held upright, so four numbers suffice.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ObjectPose {
-    /// Centre x [m].
+    /// Centre x (m).
     pub x: f64,
-    /// Centre y [m].
+    /// Centre y (m).
     pub y: f64,
-    /// Centre z [m].
+    /// Centre z (m).
     pub z: f64,
-    /// Yaw about world z [rad].
+    /// Yaw about world z (rad).
     pub yaw: f64,
 }
 

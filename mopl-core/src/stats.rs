@@ -34,7 +34,7 @@ pub struct PlanStats {
     pub collision_checks_free: u64,
     /// Configurations along the returned path.
     pub path_vertices: u64,
-    /// Cartesian length of the tool's path [m].
+    /// Cartesian length of the tool's path (m).
     pub path_length_m: f64,
     /// Transit segments in the path.
     pub transits: u64,

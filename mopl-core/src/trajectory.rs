@@ -112,7 +112,7 @@ impl Trajectory {
         self.segments.last().map(Segment::end)
     }
 
-    /// Cartesian length of the tool's path [m], with each linear piece subdivided so that no
+    /// Cartesian length of the tool's path (m), with each linear piece subdivided so that no
     /// coordinate changes by more than `step`.
     pub fn tool_length(&self, robot: &dyn Robot, step: f64) -> f64 {
         let mut len = 0.0;

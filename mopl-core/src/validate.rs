@@ -16,7 +16,7 @@ use crate::trajectory::{Contact, Segment, Trajectory};
 
 /// Tolerance of the joint-limit test, as `Problem::new` uses for the start.
 const LIMIT_TOLERANCE: f64 = 1e-9;
-/// Largest change of a held object's yaw relative to the tool [rad].
+/// Largest change of a held object's yaw relative to the tool (rad).
 const GRASP_ANGLE_TOLERANCE: f64 = 1e-6;
 /// A piece needing more check points than this is refused rather than checked: it cannot come
 /// from a sensible plan and would stall the validator.
@@ -29,12 +29,12 @@ pub struct ValidationOptions {
     /// `problem.resolution / refine` between two of them; finer than the planners by default, so
     /// a planner that skips a thin obstacle at its own resolution is caught. Positive, finite.
     pub refine: f64,
-    /// Largest gap [m] between a pushed object and the nearest of the robot's tool links.
+    /// Largest gap (m) between a pushed object and the nearest of the robot's tool links.
     pub contact_tolerance: f64,
     /// Largest coordinate difference between configurations that must be equal (segment joints,
     /// objects that must not move).
     pub continuity_tolerance: f64,
-    /// Largest distance [m] of a pushed object from its straight line (and backwards motion
+    /// Largest distance (m) of a pushed object from its straight line (and backwards motion
     /// along it); ten times this bounds the drift of a held object in the grasp.
     pub line_tolerance: f64,
 }
@@ -154,23 +154,23 @@ pub enum ViolationKind {
     PushLeftPlane {
         /// The object.
         object: String,
-        /// Change of height [m].
+        /// Change of height (m).
         dz: f64,
-        /// Change of yaw [rad].
+        /// Change of yaw (rad).
         dyaw: f64,
     },
     /// A pushed object leaves the straight line from its start to its end position.
     PushOffLine {
         /// The object.
         object: String,
-        /// Distance from the line [m].
+        /// Distance from the line (m).
         deviation: f64,
     },
     /// A pushed object moves back along its line.
     PushBackwards {
         /// The object.
         object: String,
-        /// How far back from the furthest point reached [m].
+        /// How far back from the furthest point reached (m).
         by: f64,
     },
     /// A pushed object does not rest on one and the same support surface throughout.
@@ -182,23 +182,23 @@ pub enum ViolationKind {
     LostContact {
         /// The object.
         object: String,
-        /// Gap between the object and the nearest tool link [m].
+        /// Gap between the object and the nearest tool link (m).
         gap: f64,
     },
     /// The tool is not behind the pushed object with respect to the push direction.
     PushWrongSide {
         /// The object.
         object: String,
-        /// How far the object's centre is ahead of the tool frame along the push [m]; ≤ 0.
+        /// How far the object's centre is ahead of the tool frame along the push (m); ≤ 0.
         lead: f64,
     },
     /// A held object moves relative to the tool.
     GraspSlipped {
         /// The object.
         object: String,
-        /// Drift of its position in the tool frame [m].
+        /// Drift of its position in the tool frame (m).
         offset: f64,
-        /// Change of its orientation relative to the tool [rad].
+        /// Change of its orientation relative to the tool (rad).
         angle: f64,
     },
     /// At the end of a segment an object that is not held rests on no support surface.

@@ -2,7 +2,7 @@
 //! its displacement and the tool's travel to it (nearest first), then the tool's travel to the
 //! target robot configuration.
 
-use mopl_core::metric::{Direction, Metric, Query, VertexView};
+use mopl_core::metric::{Direction, Metric, Query, ToolBox, VertexView};
 use mopl_core::{Iso3, ObjectPose, Vec3};
 use serde::Deserialize;
 
@@ -22,8 +22,11 @@ pub struct SummedMetricParams {
     pub move_to_object_penalty: f64,
     /// Weight of the tool's travel to an object.
     pub move_to_object_factor: f64,
-    /// Two object poses closer than this count as the same [m, rad].
+    /// Two object poses closer than this count as the same (m, rad).
     pub same_pose_tolerance: f64,
+    /// How far behind an object (against its direction of motion) the tool travels to before
+    /// moving it: a pushing primitive's stand-off. 0 measures travel to the object's centre.
+    pub approach_distance: f64,
 }
 
 impl Default for SummedMetricParams {
@@ -36,6 +39,7 @@ impl Default for SummedMetricParams {
             move_to_object_penalty: 0.1,
             move_to_object_factor: 1.0,
             same_pose_tolerance: 1e-6,
+            approach_distance: 0.0,
         }
     }
 }
@@ -58,6 +62,7 @@ impl SummedMetric {
             ("move_to_object_penalty", p.move_to_object_penalty),
             ("move_to_object_factor", p.move_to_object_factor),
             ("same_pose_tolerance", p.same_pose_tolerance),
+            ("approach_distance", p.approach_distance),
         ];
         for (n, v) in w {
             if !(v.is_finite() && v >= 0.0) {
@@ -111,6 +116,20 @@ impl SummedMetric {
     }
 }
 
+/// Where the tool is while moving an object from `a` to `b`: at the start and at the end, the
+/// approach distance behind the object's centre along the motion (the horizontal direction;
+/// a vertical or zero motion leaves the centre).
+fn approach_points(a: &ObjectPose, b: &ObjectPose, behind: f64) -> (Vec3, Vec3) {
+    let (pa, pb) = (a.position().coords, b.position().coords);
+    let d = Vec3::new(pb.x - pa.x, pb.y - pa.y, 0.0);
+    let n = d.norm();
+    if behind == 0.0 || n == 0.0 {
+        return (pa, pb);
+    }
+    let off = d * (behind / n);
+    (pa - off, pb - off)
+}
+
 /// Objects the tour orders exactly; scenes have a handful.
 const TOUR_CAPACITY: usize = 32;
 
@@ -162,8 +181,10 @@ impl Metric for SummedMetric {
             Direction::Forward => (Some(v.tool), q.tool.as_ref()),
             Direction::Backward => (q.tool.as_ref(), Some(v.tool)),
         };
-        // The ESP's tour: from the tool to the nearest object still to move, push it to its
-        // target, continue from there; finally travel to the target robot pose.
+        // The ESP's tour: from the tool to the approach point of the nearest object still to
+        // move, move it to its target, continue from there; finally travel to the target robot
+        // pose.
+        let behind = self.p.approach_distance;
         let mut cost = rest;
         let mut cur: Option<Vec3> = start_tool.map(|t| t.translation.vector);
         let todo = &mut moved[..n];
@@ -172,7 +193,8 @@ impl Metric for SummedMetric {
                 let mut pick = k;
                 let mut best = f64::INFINITY;
                 for (m, &i) in todo.iter().enumerate().skip(k) {
-                    let d = (pair(i).0.position().coords - c).norm_squared();
+                    let (a, b) = pair(i);
+                    let d = (approach_points(&a, &b, behind).0 - c).norm_squared();
                     if d < best {
                         best = d;
                         pick = m;
@@ -181,12 +203,13 @@ impl Metric for SummedMetric {
                 todo.swap(k, pick);
             }
             let (a, b) = pair(todo[k]);
-            let travel = cur.map_or(0.0, |c| (a.position().coords - c).norm());
+            let (from, to) = approach_points(&a, &b, behind);
+            let travel = cur.map_or(0.0, |c| (from - c).norm());
             cost += self.p.move_to_object_penalty
                 + self.p.move_to_object_factor * travel
                 + self.p.moving_object_penalty
                 + a.distance(&b);
-            cur = Some(b.position().coords);
+            cur = Some(to);
         }
         if let (Some(c), Some(t)) = (cur, end_tool) {
             cost += self.p.move_to_object_factor * (t.translation.vector - c).norm();
@@ -205,12 +228,32 @@ impl Metric for SummedMetric {
             .min(self.p.move_to_object_factor)
     }
 
-    fn objects_lower_bound(&self, objects: &[ObjectPose], q: &Query) -> f64 {
-        self.moves(objects, &q.sample.objects, q.direction)
-            .map(|(a, b)| {
-                self.p.moving_object_penalty + self.p.move_to_object_penalty + a.distance(&b)
-            })
-            .sum()
+    /// Penalties and displacements of the objects to move, plus the shortest leg between the
+    /// group's tools and those objects: going forward the tour starts at the vertex's tool and
+    /// must reach some object's start; going backward it ends at the vertex's tool, coming from
+    /// some object's target. With nothing to move, the robot term's position part.
+    fn group_lower_bound(&self, objects: &[ObjectPose], tools: &ToolBox, q: &Query) -> f64 {
+        let mut sum = 0.0;
+        let mut leg = f64::INFINITY;
+        for (a, b) in self.moves(objects, &q.sample.objects, q.direction) {
+            sum += self.p.moving_object_penalty + self.p.move_to_object_penalty + a.distance(&b);
+            let (from, to) = approach_points(&a, &b, self.p.approach_distance);
+            let near = match q.direction {
+                Direction::Forward => from,
+                Direction::Backward => to,
+            };
+            leg = leg.min(tools.distance_to(&near));
+        }
+        if leg.is_finite() {
+            sum + self.p.move_to_object_factor * leg
+        } else {
+            match (&q.sample.robot, &q.tool) {
+                (Some(_), Some(t)) => {
+                    self.p.position_weight * tools.distance_to(&t.translation.vector)
+                }
+                _ => 0.0,
+            }
+        }
     }
 }
 
@@ -227,6 +270,7 @@ mod tests {
                 joint_weight: 1.0,
                 position_weight: 0.5,
                 orientation_weight: 0.0,
+                approach_distance: 0.3,
                 ..Default::default()
             },
         )
@@ -306,7 +350,8 @@ mod tests {
             let tool_gap = (tool(&a.robot).translation.vector - tool(&b.robot).translation.vector).norm();
             for dir in [Direction::Forward, Direction::Backward] {
                 let dist = d(&m, &a, &b, dir);
-                let lb = m.objects_lower_bound(&a.objects, &query(&b, dir));
+                let t = tool(&a.robot).translation.vector;
+                let lb = m.group_lower_bound(&a.objects, &ToolBox::point([t.x, t.y, t.z]), &query(&b, dir));
                 prop_assert!(lb <= dist + 1e-12);
                 prop_assert!(beta * tool_gap <= dist + 1e-12);
             }
@@ -354,7 +399,8 @@ mod tests {
         };
         let t = tool(&a.robot);
         let p = m.params();
-        let expect = p.move_to_object_penalty + 1.0 + p.moving_object_penalty + 1.0;
+        // The tool travels to the approach point 0.3 behind the object, at x = 0.7.
+        let expect = p.move_to_object_penalty + 0.7 + p.moving_object_penalty + 1.0;
         assert!(
             (m.distance(
                 VertexView {

@@ -39,6 +39,12 @@ pub struct MoplParams {
     pub shortcut_attempts: usize,
     /// Nearest-neighbour index.
     pub nn: NnKind,
+    /// Whether PROJ SAMP may add backward roots whose subspaces, undefined in both the sample
+    /// and the goal, are drawn at random (as the paper describes). Such roots fix free objects
+    /// at random poses that the forward tree can rarely match; without them the backward tree
+    /// takes its roots only from projections of forward-tree configurations (the connect step),
+    /// whose free objects are already where the forward tree put them.
+    pub random_goal_roots: bool,
 }
 
 impl Default for MoplParams {
@@ -48,6 +54,7 @@ impl Default for MoplParams {
             max_chain: 12,
             shortcut_attempts: 100,
             nn: NnKind::Bucketed,
+            random_goal_roots: true,
         }
     }
 }
@@ -136,7 +143,11 @@ impl<'a> Search<'a> {
                     .iter()
                     .zip(&problem.goal.objects)
                     .any(|(s, g)| s.is_none() && !g.coords[..3].iter().all(|c| c.is_fixed()));
-            let tries = if random { PROJ_TRIES } else { 1 };
+            let tries = match (random, self.p.random_goal_roots) {
+                (false, _) => 1,
+                (true, true) => PROJ_TRIES,
+                (true, false) => 0,
+            };
             for _ in 0..tries {
                 let proj = problem
                     .goal
@@ -213,7 +224,9 @@ impl<'a> Search<'a> {
     /// Lines 4–7 of Algorithm 1: sample and extend `tree`; the last vertex added.
     fn grow(&mut self, tree: &mut Tree) -> Option<usize> {
         let sw = Stopwatch::start();
-        let sample = self.sampler.sample(self.problem, &mut self.rng);
+        let sample = self
+            .sampler
+            .sample(self.problem, tree.direction, &mut self.rng);
         sw.stop(&mut self.stats.sampling_s);
         let robot_free = sample.robot.is_none();
         let q = self.query(sample, tree.direction);

@@ -11,7 +11,7 @@ use std::collections::HashMap;
 use std::num::NonZero;
 
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
-use mopl_core::metric::{Metric, Query, VertexView};
+use mopl_core::metric::{Metric, Query, ToolBox, VertexView};
 use mopl_core::{Config, Iso3, NearestIndex, ObjectPose};
 
 /// Vertices that share one assignment of object poses.
@@ -19,6 +19,7 @@ use mopl_core::{Config, Iso3, NearestIndex, ObjectPose};
 struct Bucket {
     objects: Vec<ObjectPose>,
     ids: Vec<usize>,
+    tools: ToolBox,
 }
 
 /// Tail size below which new vertices are scanned rather than put into the kd-tree.
@@ -98,7 +99,7 @@ impl BucketIndex {
         let bounds: Vec<f64> = self
             .buckets
             .iter()
-            .map(|b| metric.objects_lower_bound(&b.objects, q))
+            .map(|b| metric.group_lower_bound(&b.objects, &b.tools, q))
             .collect();
         let scan = |b: usize, best: &mut Option<(usize, f64)>| {
             for &id in &self.buckets[b].ids {
@@ -139,7 +140,8 @@ impl BucketIndex {
         let mut eval = |id: usize, best: &mut Option<(usize, f64)>| {
             let b = self.bucket_of[id] as usize;
             if bounds[b].is_nan() {
-                bounds[b] = metric.objects_lower_bound(&self.buckets[b].objects, q);
+                let bucket = &self.buckets[b];
+                bounds[b] = metric.group_lower_bound(&bucket.objects, &bucket.tools, q);
             }
             if best.is_some_and(|(_, bd)| bounds[b] > bd + slack(bd)) {
                 return;
@@ -158,26 +160,42 @@ impl BucketIndex {
         let beyond = |gap2: f64, best: Option<(usize, f64)>| {
             best.is_some_and(|(_, bd)| beta * gap2.sqrt() > bd + slack(bd))
         };
-        // Nearest tools first, in growing batches, until the bound excludes the rest. Each batch
-        // is processed whole: kiddo may order equally distant items differently from one batch
-        // to the next, and evaluating a vertex twice cannot change the answer.
-        let mut n = FIRST_BATCH;
-        loop {
-            let batch = tree
-                .query(&p)
-                .nearest_n::<SquaredEuclidean<f64>>(NonZero::new(n).expect("non-zero"))
-                .execute();
-            for r in &batch {
-                if beyond(r.distance, best) {
-                    return best;
-                }
-                eval(r.item as usize, &mut best);
-            }
-            if batch.len() < n {
+        // The nearest tools first: often the bound then excludes everything else.
+        let batch = tree
+            .query(&p)
+            .nearest_n::<SquaredEuclidean<f64>>(NonZero::new(FIRST_BATCH).expect("non-zero"))
+            .execute();
+        for r in &batch {
+            if beyond(r.distance, best) {
                 return best;
             }
-            n *= 4;
+            eval(r.item as usize, &mut best);
         }
+        if batch.len() < FIRST_BATCH {
+            return best;
+        }
+        // Otherwise the objects decide (the sample moves objects that the nearest tools
+        // would also have to move): one pass over the groups, each pruned by its own bound
+        // and each vertex by the tool bound.
+        for (b, bucket) in self.buckets.iter().enumerate() {
+            if bounds[b].is_nan() {
+                bounds[b] = metric.group_lower_bound(&bucket.objects, &bucket.tools, q);
+            }
+            if best.is_some_and(|(_, bd)| bounds[b] > bd + slack(bd)) {
+                continue;
+            }
+            for &id in &bucket.ids {
+                let t = &self.tools[id];
+                let gap2 = (t[0] - p[0]).powi(2) + (t[1] - p[1]).powi(2) + (t[2] - p[2]).powi(2);
+                if !beyond(gap2, best) {
+                    let d = metric.distance(view(configs, tools, id), q);
+                    if better(best, id, d) {
+                        best = Some((id, d));
+                    }
+                }
+            }
+        }
+        best
     }
 }
 
@@ -191,18 +209,21 @@ fn view<'a>(configs: &'a [Config], tools: &'a [Iso3], id: usize) -> VertexView<'
 impl NearestIndex for BucketIndex {
     fn insert(&mut self, id: usize, config: &Config, tool: &Iso3) {
         debug_assert_eq!(id, self.tools.len(), "ids are dense");
+        let t = tool.translation.vector;
+        let t = [t.x, t.y, t.z];
         let k = key(&config.objects);
         let b = *self.by_key.entry(k).or_insert_with(|| {
             self.buckets.push(Bucket {
                 objects: config.objects.clone(),
                 ids: Vec::new(),
+                tools: ToolBox::point(t),
             });
             self.buckets.len() - 1
         });
         self.buckets[b].ids.push(id);
+        self.buckets[b].tools.include(t);
         self.bucket_of.push(b as u32);
-        let t = tool.translation.vector;
-        self.tools.push([t.x, t.y, t.z]);
+        self.tools.push(t);
         if self.tools.len() - self.built > MIN_TAIL.max(self.built / 4) {
             self.rebuild();
         }
@@ -296,12 +317,13 @@ mod tests {
         fn same_answers_as_linear_scan(
             configs in prop::collection::vec(config(), 1..400),
             queries in prop::collection::vec(sample(), 1..20),
-            weights in (0.0..2.0_f64, 0.0..2.0_f64, 0.0..2.0_f64),
+            weights in (0.0..2.0_f64, 0.0..2.0_f64, 0.0..2.0_f64, 0.0..0.5_f64),
         ) {
             let metric = SummedMetric::new("summed", SummedMetricParams {
                 joint_weight: weights.0,
                 position_weight: weights.1,
                 move_to_object_factor: weights.2,
+                approach_distance: weights.3,
                 orientation_weight: 0.0,
                 ..Default::default()
             }).unwrap();

@@ -1,6 +1,7 @@
 //! The sampler of Section III-B.2: focus an object (on a support) or the robot, and set every
 //! other subspace to its start, its goal, or leave it undefined.
 
+use mopl_core::metric::Direction;
 use mopl_core::{ObjectPose, Problem, Rng, Sample, Sampler};
 use rand::RngExt;
 use serde::Deserialize;
@@ -23,6 +24,10 @@ pub struct MoplSamplerParams {
     pub goal_object_goal: f64,
     /// Other objects with a free goal: probability of leaving them undefined (else start pose).
     pub free_object_undefined: f64,
+    /// For the backward tree, exchange the roles of start and goal in the probabilities above:
+    /// the backward tree grows from the goal towards the start, so it is drawn towards the
+    /// start as the forward tree is drawn towards the goal.
+    pub mirror_backward: bool,
 }
 
 impl Default for MoplSamplerParams {
@@ -34,6 +39,7 @@ impl Default for MoplSamplerParams {
             goal_object_undefined: 0.4,
             goal_object_goal: 0.3,
             free_object_undefined: 0.55,
+            mirror_backward: false,
         }
     }
 }
@@ -76,7 +82,13 @@ impl MoplSampler {
 
 impl MoplSampler {
     /// A non-focused object: its start pose, its goal pose, or undefined.
-    fn other_object(&self, problem: &Problem, j: usize, rng: &mut Rng) -> Option<ObjectPose> {
+    fn other_object(
+        &self,
+        problem: &Problem,
+        j: usize,
+        mirror: bool,
+        rng: &mut Rng,
+    ) -> Option<ObjectPose> {
         let start = problem.start.objects[j];
         let goal = &problem.goal.objects[j];
         let u: f64 = rng.random();
@@ -84,10 +96,13 @@ impl MoplSampler {
             (u >= self.p.free_object_undefined).then_some(start)
         } else if u < self.p.goal_object_undefined {
             None
-        } else if u < self.p.goal_object_undefined + self.p.goal_object_goal {
-            Some(goal.project(&start))
         } else {
-            Some(start)
+            let towards_goal = u < self.p.goal_object_undefined + self.p.goal_object_goal;
+            Some(if towards_goal != mirror {
+                goal.project(&start)
+            } else {
+                start
+            })
         }
     }
 }
@@ -97,12 +112,19 @@ impl Sampler for MoplSampler {
         &self.name
     }
 
-    fn sample(&self, problem: &Problem, rng: &mut Rng) -> Sample {
+    fn sample(&self, problem: &Problem, direction: Direction, rng: &mut Rng) -> Sample {
+        let mirror = self.p.mirror_backward && direction == Direction::Backward;
         let n = problem.objects.len();
         let mut s = Sample::undefined(n);
         let focus = (n > 0 && rng.random_bool(self.p.object_focus)).then(|| rng.random_range(0..n));
-        let goal_fixed = problem.goal.robot.iter().all(|g| g.is_fixed());
-        let robot_goal = || problem.goal.robot.iter().map(|g| g.project(0.0)).collect();
+        let goal_fixed = problem.goal.robot.iter().all(|g| g.is_fixed()) || mirror;
+        let robot_goal = || {
+            if mirror {
+                problem.start.robot.clone()
+            } else {
+                problem.goal.robot.iter().map(|g| g.project(0.0)).collect()
+            }
+        };
         match focus {
             Some(i) => {
                 s.objects[i] = Some(self.object_pose(problem, i, rng));
@@ -119,7 +141,7 @@ impl Sampler for MoplSampler {
             }
         }
         for j in (0..n).filter(|&j| Some(j) != focus) {
-            s.objects[j] = self.other_object(problem, j, rng);
+            s.objects[j] = self.other_object(problem, j, mirror, rng);
         }
         s
     }

@@ -100,23 +100,24 @@ fn run(seed: u64, nn: NnKind) -> mopl_core::Outcome {
     run_on(&mobile_blocked(), seed, nn)
 }
 
+fn env<T: std::str::FromStr>(k: &str, d: T) -> T {
+    std::env::var(k)
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(d)
+}
+
 fn run_on(problem: &Problem, seed: u64, nn: NnKind) -> mopl_core::Outcome {
     let sampler = MoplSampler::new(
         "mopl",
         MoplSamplerParams {
-            focus_robot_goal: std::env::var("FRG")
-                .map(|v| v.parse().unwrap())
-                .unwrap_or(0.5),
-            free_object_undefined: std::env::var("FOU")
-                .map(|v| v.parse().unwrap())
-                .unwrap_or(0.55),
-            goal_object_undefined: std::env::var("GOU")
-                .map(|v| v.parse().unwrap())
-                .unwrap_or(0.4),
-            goal_object_goal: std::env::var("GOG")
-                .map(|v| v.parse().unwrap())
-                .unwrap_or(0.3),
-            ..Default::default()
+            focus_robot_goal: env("FRG", 0.5),
+            free_object_undefined: env("FOU", 0.55),
+            goal_object_undefined: env("GOU", 0.4),
+            goal_object_goal: env("GOG", 0.3),
+            mirror_backward: env("MIR", 0) == 1,
+            object_focus: env("OF", 0.6),
+            robot_goal: env("RG", 0.2),
         },
     )
     .unwrap();
@@ -126,6 +127,9 @@ fn run_on(problem: &Problem, seed: u64, nn: NnKind) -> mopl_core::Outcome {
             joint_weight: 0.0,
             position_weight: 1.0,
             orientation_weight: 0.0,
+            moving_object_penalty: env("MOP", 0.6),
+            move_to_object_penalty: env("MTP", 0.1),
+            approach_distance: env("AP", 0.41),
             ..Default::default()
         },
     )
@@ -134,19 +138,21 @@ fn run_on(problem: &Problem, seed: u64, nn: NnKind) -> mopl_core::Outcome {
         "mopl",
         MoplParams {
             nn,
+            max_chain: env("MC", 12),
+            random_goal_roots: env("PROJR", 0) == 0,
             ..Default::default()
         },
     )
     .unwrap();
+    let its: u64 = env("ITS", 0);
     planner.plan(&PlanContext {
         problem,
         sampler: &sampler,
         metric: &metric,
-        termination: Termination::time(Duration::from_secs(
-            std::env::var("TMO")
-                .map(|v| v.parse().unwrap())
-                .unwrap_or(5),
-        )),
+        termination: Termination {
+            max_iterations: (its > 0).then_some(its),
+            ..Termination::time(Duration::from_secs(env("TMO", 5)))
+        },
         seed,
     })
 }

@@ -18,12 +18,12 @@ fn default_max_length() -> f64 {
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PushParams {
-    /// Horizontal distance from the tool frame to the object's centre while pushing [m].
+    /// Horizontal distance from the tool frame to the object's centre while pushing (m).
     pub stand_off: f64,
-    /// Height of the tool frame above the object's centre while pushing [m].
+    /// Height of the tool frame above the object's centre while pushing (m).
     #[serde(default)]
     pub height_offset: f64,
-    /// Longest push one application makes [m]; longer pushes are partial.
+    /// Longest push one application makes (m); longer pushes are partial.
     #[serde(default = "default_max_length")]
     pub max_length: f64,
 }
@@ -36,7 +36,7 @@ pub struct Push {
     transit: Transit,
 }
 
-/// Shortest push worth making [m]: below this, pushing is numerical noise.
+/// Shortest push worth making (m): below this, pushing is numerical noise.
 const MIN_PUSH: f64 = 1e-6;
 
 impl Push {

@@ -11,14 +11,14 @@ use crate::RobotError;
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PlanarBaseParams {
-    /// Range of the x joint [m].
+    /// Range of the x joint (m).
     pub x: (f64, f64),
-    /// Range of the y joint [m].
+    /// Range of the y joint (m).
     pub y: (f64, f64),
-    /// Range of the yaw joint [rad]; no yaw joint when absent.
+    /// Range of the yaw joint (rad); no yaw joint when absent.
     #[serde(default)]
     pub yaw: Option<(f64, f64)>,
-    /// Height of the body's centre [m].
+    /// Height of the body's centre (m).
     pub z: f64,
     /// The body's collision shape, centred on the tool frame.
     pub body: Shape,

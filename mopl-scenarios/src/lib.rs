@@ -1,7 +1,7 @@
 //! Scenario files for mopl: RON spec types, the loader, the registry of plugin factories and
 //! the bundled scenarios.
 //!
-//! The key decision: configuration happens in two stages. [`load`] reads a file into a
+//! The key decision: configuration happens in two stages. [`load()`] reads a file into a
 //! [`Scenario`] whose text is checked against the plain [`spec`] types (syntax, field names,
 //! types); [`Scenario::build`] then validates values, resolves plugin names through an explicit
 //! [`Registry`] and builds the runtime objects ([`Built`]). Plugin parameters stay raw RON

@@ -34,7 +34,7 @@ enum Command {
         /// Seed of the run's random generator.
         #[arg(long, default_value_t = 1)]
         seed: u64,
-        /// Time budget [s]; the scenario's own when absent.
+        /// Time budget (s); the scenario's own when absent.
         #[arg(long, value_name = "S")]
         timeout: Option<f64>,
         /// Write the plan to this file (JSON).
@@ -58,7 +58,7 @@ enum Command {
         /// Number of runs (seeds seed0 .. seed0 + runs - 1).
         #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
         runs: u64,
-        /// Time budget per run [s]; the scenario's own when absent.
+        /// Time budget per run (s); the scenario's own when absent.
         #[arg(long, value_name = "S")]
         timeout: Option<f64>,
         /// First seed.
@@ -70,7 +70,7 @@ enum Command {
         /// Write the figures as JSON to this file.
         #[arg(long, value_name = "OUT.json")]
         json: Option<PathBuf>,
-        /// Write each run's plan to DIR/seed-<n>.json.
+        /// Write each run's plan to DIR/seed-N.json (N the seed).
         #[arg(long, value_name = "DIR")]
         plans: Option<PathBuf>,
     },

@@ -20,7 +20,7 @@ pub struct BenchArgs {
     pub scenario: String,
     /// Number of runs.
     pub runs: u64,
-    /// Time budget per run [s].
+    /// Time budget per run (s).
     pub timeout: Option<f64>,
     /// First seed.
     pub seed0: u64,

@@ -119,7 +119,7 @@ pub struct PlanArgs {
     pub scenario: String,
     /// Seed.
     pub seed: u64,
-    /// Time budget [s].
+    /// Time budget (s).
     pub timeout: Option<f64>,
     /// Plan file to write.
     pub out: Option<PathBuf>,

@@ -5,7 +5,7 @@ use mopl_core::{Iso3, Point3, Shape};
 /// The outline of a body seen from above.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Footprint {
-    /// A disc: centre and radius [m].
+    /// A disc: centre and radius (m).
     Circle {
         /// Centre x.
         x: f64,

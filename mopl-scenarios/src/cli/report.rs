@@ -103,7 +103,7 @@ pub struct BenchReport {
     pub success_rate: f64,
     /// Plans the validator rejected (a planner bug when not 0).
     pub invalid: usize,
-    /// Time budget per run [s].
+    /// Time budget per run (s).
     pub timeout_s: f64,
     /// Worker threads.
     pub threads: usize,

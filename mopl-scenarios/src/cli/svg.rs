@@ -12,9 +12,9 @@ use super::footprint::Footprint;
 
 /// Width and height of the drawing area in pixels, before the legend.
 const CANVAS: f64 = 720.0;
-/// Space around the drawing [px].
+/// Space around the drawing (px).
 const PAD: f64 = 30.0;
-/// Width of the legend column [px].
+/// Width of the legend column (px).
 const LEGEND_W: f64 = 190.0;
 const TRANSIT: &str = "#1f5fd6";
 const TRANSFER: &str = "#d62728";

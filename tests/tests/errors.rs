@@ -1,0 +1,300 @@
+//! Scenario errors not covered by mopl-scenarios/tests/errors.rs: a file on disk gives its
+//! path, line, column and spec path as a structured `Location`; mistakes inside the sampler's,
+//! metric's and planner's parameters, in goal variants and in plugin kinds point at the right
+//! place and say what was expected.
+
+use mopl_scenarios::{Location, Registry, ScenarioError, bundled, load, load_str};
+
+/// The error of loading and building `text` as `t.ron`.
+fn error(text: &str) -> ScenarioError {
+    match load_str(text, "t.ron", None).and_then(|s| s.build(&Registry::with_defaults())) {
+        Ok(_) => panic!("expected an error"),
+        Err(e) => e,
+    }
+}
+
+/// 1-based (line, column) of byte `off` of `text`, counted here, independently of the
+/// library: lines from newlines, columns in characters.
+fn line_col_at(text: &str, off: usize) -> (usize, usize) {
+    let before = &text[..off];
+    let line = before.matches('\n').count() + 1;
+    let col = before.rsplit('\n').next().unwrap().chars().count() + 1;
+    (line, col)
+}
+
+/// (line, column) of the first `inner` inside the first `context`; `context` disambiguates
+/// needles that also occur earlier in the file.
+fn line_col(text: &str, context: &str, inner: &str) -> (usize, usize) {
+    let at = text
+        .find(context)
+        .unwrap_or_else(|| panic!("`{context}` not in the text"));
+    let within = context
+        .find(inner)
+        .unwrap_or_else(|| panic!("`{inner}` not in `{context}`"));
+    line_col_at(text, at + within)
+}
+
+/// `t.ron:LINE:COL` of the first `needle`.
+fn pos(text: &str, needle: &str) -> String {
+    pos_in(text, needle, needle)
+}
+
+/// `t.ron:LINE:COL` of the first `inner` inside the first `context`.
+fn pos_in(text: &str, context: &str, inner: &str) -> String {
+    let (l, c) = line_col(text, context, inner);
+    format!("t.ron:{l}:{c}")
+}
+
+/// The four-object bundled scenario with the first `from` replaced by `to`.
+fn edited(from: &str, to: &str) -> String {
+    let base = bundled::get("mobile_blocked").unwrap();
+    assert!(base.contains(from), "`{from}` not in the scenario");
+    base.replacen(from, to, 1)
+}
+
+fn message(e: &ScenarioError) -> String {
+    e.to_string()
+}
+
+#[test]
+fn a_file_on_disk_gives_path_line_column_and_spec_path() {
+    let dir = std::env::temp_dir().join(format!("mopl-tests-errors-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("bad.ron");
+    let text = edited("move_to_object_factor: 1.0", "move_to_object_factor: [1.0]");
+    std::fs::write(&path, &text).unwrap();
+    let origin = path.display().to_string();
+
+    let e = match load(path.to_str().unwrap()).and_then(|s| s.build(&Registry::with_defaults())) {
+        Ok(_) => panic!("expected an error"),
+        Err(e) => e,
+    };
+    std::fs::remove_dir_all(&dir).unwrap();
+    let (line, column) = line_col(&text, "[1.0]", "[1.0]");
+    assert_eq!(
+        e.location(),
+        Some(&Location {
+            origin: origin.clone(),
+            line,
+            column,
+            path: "metric.params.move_to_object_factor".into(),
+        }),
+        "{e}"
+    );
+    assert!(
+        message(&e).starts_with(&format!(
+            "{origin}:{line}:{column}: metric.params.move_to_object_factor: expected a number"
+        )),
+        "{e}"
+    );
+}
+
+#[test]
+fn wrong_type_in_the_metric_parameters() {
+    let text = edited(
+        "moving_object_penalty: 0.6",
+        "moving_object_penalty: \"high\"",
+    );
+    assert_eq!(
+        message(&error(&text)),
+        format!(
+            "{}: metric.params.moving_object_penalty: expected a number, found `\"high\"`",
+            pos(&text, "\"high\"")
+        )
+    );
+}
+
+#[test]
+fn unknown_planner_parameter_suggests_the_nearest() {
+    let text = edited(
+        "params: (extend_step: 0.35, random_goal_roots: false)",
+        "params: (extend_stp: 0.35, random_goal_roots: false)",
+    );
+    let e = error(&text);
+    assert!(matches!(e, ScenarioError::UnknownField { .. }), "{e}");
+    let m = message(&e);
+    assert!(
+        m.starts_with(&format!(
+            "{}: planner.params.extend_stp: unknown field `extend_stp`, expected `extend_step`",
+            pos(&text, "extend_stp")
+        )),
+        "{m}"
+    );
+    assert!(m.ends_with("(did you mean `extend_step`?)"), "{m}");
+}
+
+#[test]
+fn unknown_enum_variant_in_the_planner_parameters() {
+    let text = edited(
+        "params: (extend_step: 0.35, random_goal_roots: false)",
+        "params: (extend_step: 0.35, nn: Bucket, random_goal_roots: false)",
+    );
+    let e = error(&text);
+    assert!(matches!(e, ScenarioError::UnknownVariant { .. }), "{e}");
+    let m = message(&e);
+    assert!(
+        m.starts_with(&format!(
+            "{}: planner.params.nn: unknown variant `Bucket`",
+            pos(&text, "Bucket")
+        )),
+        "{m}"
+    );
+    assert!(m.ends_with("(did you mean `Bucketed`?)"), "{m}");
+}
+
+#[test]
+fn planner_refusing_its_parameter_points_at_it() {
+    let text = edited(
+        "params: (extend_step: 0.35, random_goal_roots: false)",
+        "params: (extend_step: 0.0, random_goal_roots: false)",
+    );
+    let e = error(&text);
+    assert!(matches!(e, ScenarioError::Plugin { .. }), "{e}");
+    assert!(
+        message(&e).starts_with(&format!(
+            "{}: planner.params.extend_step: planner `mopl`: extend_step must be",
+            pos_in(&text, "extend_step: 0.0", "0.0")
+        )),
+        "{e}"
+    );
+}
+
+#[test]
+fn sampler_probability_out_of_range() {
+    let text = edited("object_focus: 0.6", "object_focus: 1.6");
+    let e = error(&text);
+    assert!(matches!(e, ScenarioError::Plugin { .. }), "{e}");
+    let m = message(&e);
+    assert!(
+        m.starts_with(&format!(
+            "{}: sampler.params.object_focus: sampler `mopl`: object_focus",
+            pos(&text, "1.6")
+        )),
+        "{m}"
+    );
+    assert!(m.contains("1.6"), "says what it found: {m}");
+}
+
+#[test]
+fn field_given_twice_in_a_plugin_shape() {
+    let text = edited(
+        "body: Sphere(radius: 0.2)",
+        "body: Sphere(radius: 0.2, radius: 0.3)",
+    );
+    assert_eq!(
+        message(&error(&text)),
+        format!(
+            "{}: robot.params.body.radius: expected field `radius` once, found it twice",
+            pos(&text, "radius: 0.3")
+        )
+    );
+}
+
+#[test]
+#[ignore = "known gap: mopl_core::Shape (the robot body's type) does not deny unknown fields"]
+fn unknown_field_in_a_plugin_shape() {
+    let text = edited(
+        "body: Sphere(radius: 0.2)",
+        "body: Sphere(radius: 0.2, colour: 3)",
+    );
+    let e = error(&text);
+    assert!(
+        message(&e).starts_with(&format!(
+            "{}: robot.params.body.colour: unknown field `colour`",
+            pos(&text, "colour")
+        )),
+        "{e}"
+    );
+}
+
+#[test]
+fn unknown_plugin_kinds_list_the_registered_ones() {
+    let text = edited("kind: \"summed\"", "kind: \"sumed\"");
+    assert_eq!(
+        message(&error(&text)),
+        format!(
+            "{}: metric.kind: unknown metric kind `sumed`, expected `summed` (did you mean \
+             `summed`?)",
+            pos(&text, "\"sumed\"")
+        )
+    );
+    let text = edited("kind: \"planar_base\"", "kind: \"holonomic\"");
+    let e = error(&text);
+    assert!(
+        matches!(&e, ScenarioError::UnknownPlugin { name, known, .. }
+            if name == "holonomic" && known.iter().any(|k| k == "planar_base")),
+        "{e}"
+    );
+    assert!(
+        message(&e).starts_with(&format!(
+            "{}: robot.kind: unknown robot kind `holonomic`, expected `planar_base`",
+            pos(&text, "\"holonomic\"")
+        )),
+        "{e}"
+    );
+    // The planner is resolved by name too.
+    let text = edited(
+        "kind: \"mopl\",\n        params: (extend_step",
+        "kind: \"rrt\",\n        params: (extend_step",
+    );
+    let e = error(&text);
+    assert!(
+        message(&e).starts_with(&format!(
+            "{}: planner.kind: unknown planner kind `rrt`, expected ",
+            pos(&text, "\"rrt\"")
+        )),
+        "{e}"
+    );
+}
+
+#[test]
+fn object_goal_variants() {
+    let text = edited("goal: At(-0.9, -0.9, 0.5)", "goal: Anywhere");
+    assert_eq!(
+        message(&error(&text)),
+        format!(
+            "{}: objects[2].goal: unknown variant `Anywhere`, expected `Free`, `At` or `Pose`",
+            pos(&text, "Anywhere")
+        )
+    );
+    // Two coordinates where three are needed; the message names the file's variant, not the
+    // Rust type behind it.
+    let text = edited("goal: At(-0.9, -0.9, 0.5)", "goal: At(-0.9, -0.9)");
+    // It points where the third coordinate should be.
+    assert_eq!(
+        message(&error(&text)),
+        format!(
+            "{}: objects[2].goal: expected tuple variant ObjectGoal::At with 3 elements, found \
+             2 elements",
+            pos_in(&text, "At(-0.9, -0.9)", ")")
+        )
+    );
+}
+
+#[test]
+fn robot_goal_variant_typo_suggests_the_nearest() {
+    let text = edited(
+        "goal: [Fixed(0.0), Fixed(0.0)]",
+        "goal: [Fixed(0.0), Fix(0.0)]",
+    );
+    assert_eq!(
+        message(&error(&text)),
+        format!(
+            "{}: goal[1]: unknown variant `Fix`, expected `Fixed`, `Free` or `Range` (did you \
+             mean `Fixed`?)",
+            pos(&text, "Fix(")
+        )
+    );
+}
+
+#[test]
+fn negative_timeout() {
+    let text = edited("timeout: 60.0", "timeout: -1.0");
+    assert_eq!(
+        message(&error(&text)),
+        format!(
+            "{}: timeout: expected a finite number > 0, found -1",
+            pos_in(&text, "timeout: -1.0", "-1.0")
+        )
+    );
+}
