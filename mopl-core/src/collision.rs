@@ -18,6 +18,7 @@ use crate::{CoreError, Iso3, Point3};
 
 /// A collision shape as the project describes it. Cylinders and capsules stand along their z axis.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub enum Shape {
     /// A ball.
     Sphere {

@@ -1,5 +1,6 @@
-//! MOPL on a hand-built MOBILE BLOCKED problem (no scenario file): solves, reproduces, and the
-//! bucketed nearest-neighbour index answers exactly as the linear scan.
+//! MOPL on a hand-built MOBILE BLOCKED problem (no scenario file; the settings of the bundled
+//! scenario): plans validate, seeds reproduce, and the bucketed nearest-neighbour index gives
+//! the same search as the linear scan.
 
 use std::sync::Arc;
 use std::time::Duration;
@@ -100,24 +101,17 @@ fn run(seed: u64, nn: NnKind) -> mopl_core::Outcome {
     run_on(&mobile_blocked(), seed, nn)
 }
 
-fn env<T: std::str::FromStr>(k: &str, d: T) -> T {
-    std::env::var(k)
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(d)
-}
-
 fn run_on(problem: &Problem, seed: u64, nn: NnKind) -> mopl_core::Outcome {
     let sampler = MoplSampler::new(
         "mopl",
         MoplSamplerParams {
-            focus_robot_goal: env("FRG", 0.5),
-            free_object_undefined: env("FOU", 0.55),
-            goal_object_undefined: env("GOU", 0.4),
-            goal_object_goal: env("GOG", 0.3),
-            mirror_backward: env("MIR", 0) == 1,
-            object_focus: env("OF", 0.6),
-            robot_goal: env("RG", 0.2),
+            focus_robot_goal: 0.5,
+            free_object_undefined: 1.0,
+            goal_object_undefined: 0.3,
+            goal_object_goal: 0.5,
+            mirror_backward: true,
+            object_focus: 0.6,
+            robot_goal: 0.2,
         },
     )
     .unwrap();
@@ -127,9 +121,9 @@ fn run_on(problem: &Problem, seed: u64, nn: NnKind) -> mopl_core::Outcome {
             joint_weight: 0.0,
             position_weight: 1.0,
             orientation_weight: 0.0,
-            moving_object_penalty: env("MOP", 0.6),
-            move_to_object_penalty: env("MTP", 0.1),
-            approach_distance: env("AP", 0.41),
+            moving_object_penalty: 0.6,
+            move_to_object_penalty: 0.1,
+            approach_distance: 0.41,
             ..Default::default()
         },
     )
@@ -138,21 +132,17 @@ fn run_on(problem: &Problem, seed: u64, nn: NnKind) -> mopl_core::Outcome {
         "mopl",
         MoplParams {
             nn,
-            max_chain: env("MC", 12),
-            random_goal_roots: env("PROJR", 0) == 0,
+            max_chain: 12,
+            random_goal_roots: false,
             ..Default::default()
         },
     )
     .unwrap();
-    let its: u64 = env("ITS", 0);
     planner.plan(&PlanContext {
         problem,
         sampler: &sampler,
         metric: &metric,
-        termination: Termination {
-            max_iterations: (its > 0).then_some(its),
-            ..Termination::time(Duration::from_secs(env("TMO", 5)))
-        },
+        termination: Termination::time(Duration::from_secs(30)),
         seed,
     })
 }
@@ -172,33 +162,6 @@ fn solves_mobile_blocked() {
         assert!((end.objects[2].x + 0.9).abs() < 1e-6);
         eprintln!("seed {seed}: {:?}", o.stats);
     }
-}
-
-#[test]
-#[ignore = "experiment"]
-fn experiment() {
-    let n: u64 = std::env::var("SEEDS")
-        .map(|v| v.parse().unwrap())
-        .unwrap_or(20);
-    let mut solved = 0;
-    let mut times = vec![];
-    for seed in 1..=n {
-        let o = run(seed, NnKind::Bucketed);
-        if o.solved() {
-            solved += 1;
-            times.push(o.stats.total_s);
-        }
-        eprintln!(
-            "EXP seed {seed} {} t {:.3} it {} v {} nn {:.3}",
-            o.solved(),
-            o.stats.total_s,
-            o.stats.iterations,
-            o.stats.vertices,
-            o.stats.nn_s
-        );
-    }
-    let mean = times.iter().sum::<f64>() / times.len().max(1) as f64;
-    eprintln!("EXP solved {solved}/{n} mean {mean:.3}");
 }
 
 #[test]

@@ -191,7 +191,6 @@ fn field_given_twice_in_a_plugin_shape() {
 }
 
 #[test]
-#[ignore = "known gap: mopl_core::Shape (the robot body's type) does not deny unknown fields"]
 fn unknown_field_in_a_plugin_shape() {
     let text = edited(
         "body: Sphere(radius: 0.2)",

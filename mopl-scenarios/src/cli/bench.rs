@@ -1,6 +1,7 @@
 //! `mopl bench`: seeds run in parallel on a rayon pool, every plan validated, then the Table-I
 //! figures over the solved runs as a text table and optionally as JSON.
 
+use crate::cli::say;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -159,7 +160,7 @@ pub fn bench(a: &BenchArgs) -> Result<ExitCode, Failure> {
         ("hit the iteration cap", ended(OutcomeKind::IterationLimit)),
         ("hit the vertex cap", ended(OutcomeKind::VertexLimit)),
     ];
-    print!("{}", table(&report, &failures));
+    say!("{}", table(&report, &failures).trim_end());
     if let Some(path) = &a.json {
         let mut text = serde_json::to_string_pretty(&report).expect("report serialises");
         text.push('\n');

@@ -1,6 +1,7 @@
 //! The `list`, `plan` and `validate` subcommands, and the steps they share with `bench`:
 //! loading and building a scenario, the time budget, one planning run.
 
+use crate::cli::say;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Duration;
@@ -21,7 +22,7 @@ const MAX_VERTICES: u64 = 5_000_000;
 /// `mopl list`.
 pub fn list() -> Result<ExitCode, Failure> {
     for name in mopl_scenarios::bundled::names() {
-        println!("{name}");
+        say!("{name}");
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -134,13 +135,13 @@ pub fn plan(a: &PlanArgs) -> Result<ExitCode, Failure> {
     let timeout = time_budget(a.timeout, &built)?;
     let outcome = run(&built, timeout, a.seed);
     let planner = built.planner.name();
-    println!(
+    say!(
         "{}: {} (planner {planner}, seed {})",
         loaded.name(),
         describe(outcome.kind, timeout),
         a.seed
     );
-    println!("{}", summary(&outcome.stats, outcome.solved()));
+    say!("{}", summary(&outcome.stats, outcome.solved()));
     let plan = outcome.trajectory.as_ref().filter(|_| outcome.solved());
     if let Some(path) = &a.out {
         match plan {
@@ -148,7 +149,7 @@ pub fn plan(a: &PlanArgs) -> Result<ExitCode, Failure> {
                 PlanFile::new(loaded.name(), planner, a.seed, t.clone())
                     .write(path)
                     .map_err(|e| format!("{}: cannot write the plan: {e}", path.display()))?;
-                println!("plan written to {}", path.display());
+                say!("plan written to {}", path.display());
             }
             None => eprintln!("no plan, so {} was not written", path.display()),
         }
@@ -156,7 +157,7 @@ pub fn plan(a: &PlanArgs) -> Result<ExitCode, Failure> {
     if let Some(path) = &a.svg {
         std::fs::write(path, svg::render(&built.problem, plan))
             .map_err(|e| format!("{}: cannot write the picture: {e}", path.display()))?;
-        println!("picture written to {}", path.display());
+        say!("picture written to {}", path.display());
     }
     Ok(if plan.is_some() {
         ExitCode::SUCCESS
@@ -184,11 +185,11 @@ pub fn validate(scenario: &str, plan_path: &Path) -> Result<ExitCode, Failure> {
         &ValidationOptions::default(),
     ) {
         Ok(r) => {
-            println!("valid: {} segments, {} checks", r.segments, r.checks);
+            say!("valid: {} segments, {} checks", r.segments, r.checks);
             Ok(ExitCode::SUCCESS)
         }
         Err(v) => {
-            println!("invalid: {v}");
+            say!("invalid: {v}");
             Ok(ExitCode::from(1))
         }
     }

@@ -8,3 +8,18 @@ pub mod planfile;
 pub mod report;
 pub mod stats;
 pub mod svg;
+
+/// Writes a line to standard output, ignoring failures: a reader that closed the pipe early
+/// (`mopl plan … | head`) must not abort the command before it writes its files.
+pub fn write_line(args: std::fmt::Arguments) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stdout().lock(), "{args}");
+}
+
+/// `println!` that never panics on a closed standard output.
+macro_rules! say {
+    ($($t:tt)*) => {
+        $crate::cli::write_line(format_args!($($t)*))
+    };
+}
+pub(crate) use say;
