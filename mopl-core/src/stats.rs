@@ -42,6 +42,10 @@ pub struct PlanStats {
     pub pushes: u64,
     /// Transfer (held-object) segments in the path.
     pub transfers: u64,
+    /// Times the planner started afresh (planners that restart; vertices and edges count all
+    /// attempts).
+    #[serde(default)]
+    pub restarts: u64,
 }
 
 /// How a run ended.

@@ -45,6 +45,12 @@ pub struct MoplParams {
     /// takes its roots only from projections of forward-tree configurations (the connect step),
     /// whose free objects are already where the forward tree put them.
     pub random_goal_roots: bool,
+    /// Start afresh (new trees, the random stream continuing) after this many iterations
+    /// without a plan. Run times of randomized tree search are heavy-tailed: a run whose trees
+    /// have pushed objects into unhelpful places keeps growing them at an ever higher
+    /// nearest-neighbour cost, while a fresh start solves quickly with high probability.
+    /// `None` (the paper's algorithm) never restarts.
+    pub restart_after: Option<u64>,
 }
 
 impl Default for MoplParams {
@@ -55,6 +61,7 @@ impl Default for MoplParams {
             shortcut_attempts: 100,
             nn: NnKind::Bucketed,
             random_goal_roots: true,
+            restart_after: None,
         }
     }
 }
@@ -74,6 +81,9 @@ impl Mopl {
                 "extend_step must be a finite number > 0, got {}",
                 p.extend_step
             ));
+        }
+        if p.restart_after == Some(0) {
+            return Err("restart_after must be at least 1 iteration".into());
         }
         if p.max_chain == 0 {
             return Err("max_chain must be at least 1".into());
@@ -284,15 +294,21 @@ impl Planner for Mopl {
             ext: Extender::new(problem, self.p.extend_step),
             stats: PlanStats::default(),
         };
-        let mut fwd = Tree::new(Direction::Forward, self.index());
-        let mut bwd = Tree::new(Direction::Backward, self.index());
         let start = problem.start.clone();
-        fwd.add(
-            start.clone(),
-            problem.robot.tool_pose(&start.robot),
-            None,
-            None,
-        );
+        let fresh = || {
+            let mut fwd = Tree::new(Direction::Forward, self.index());
+            fwd.add(
+                start.clone(),
+                problem.robot.tool_pose(&start.robot),
+                None,
+                None,
+            );
+            (fwd, Tree::new(Direction::Backward, self.index()))
+        };
+        let (mut fwd, mut bwd) = fresh();
+        // Vertices and edges of the trees of earlier attempts (restarts).
+        let (mut old_vertices, mut old_edges) = (0, 0);
+        let mut attempt_start = 0;
 
         let mut found: Option<Trajectory> = None;
         let mut end = OutcomeKind::Solved;
@@ -303,16 +319,29 @@ impl Planner for Mopl {
                     PrimitiveKind::Transit,
                     Contact::Free,
                     start.clone(),
-                    start,
+                    start.clone(),
                 )],
             });
         }
         let mut forward_active = true;
         while found.is_none() {
-            let vertices = (fwd.len() + bwd.len()) as u64;
+            let vertices = (old_vertices + fwd.len() + bwd.len()) as u64;
             if let Some(kind) = run.check(s.stats.iterations, vertices) {
                 end = kind;
                 break;
+            }
+            if self
+                .p
+                .restart_after
+                .is_some_and(|n| s.stats.iterations - attempt_start >= n)
+            {
+                // A fresh pair of trees; the random stream goes on, so runs stay reproducible.
+                old_vertices += fwd.len() + bwd.len();
+                old_edges += fwd.edge_count() + bwd.edge_count();
+                (fwd, bwd) = fresh();
+                attempt_start = s.stats.iterations;
+                s.stats.restarts += 1;
+                forward_active = true;
             }
             s.stats.iterations += 1;
             let (a, b) = if forward_active {
@@ -341,8 +370,8 @@ impl Planner for Mopl {
             shortcut_transits(t, &mut ext.checker, self.p.shortcut_attempts, rng)
         });
         let mut stats = s.stats;
-        stats.vertices = (fwd.len() + bwd.len()) as u64;
-        stats.edges = (fwd.edge_count() + bwd.edge_count()) as u64;
+        stats.vertices = (old_vertices + fwd.len() + bwd.len()) as u64;
+        stats.edges = (old_edges + fwd.edge_count() + bwd.edge_count()) as u64;
         let (queries, free) = problem.world.counts();
         stats.collision_checks = queries - queries0;
         stats.collision_checks_free = free - free0;

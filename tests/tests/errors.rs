@@ -106,10 +106,7 @@ fn wrong_type_in_the_metric_parameters() {
 
 #[test]
 fn unknown_planner_parameter_suggests_the_nearest() {
-    let text = edited(
-        "params: (extend_step: 0.35, random_goal_roots: false)",
-        "params: (extend_stp: 0.35, random_goal_roots: false)",
-    );
+    let text = edited("extend_step: 0.35", "extend_stp: 0.35");
     let e = error(&text);
     assert!(matches!(e, ScenarioError::UnknownField { .. }), "{e}");
     let m = message(&e);
@@ -125,10 +122,7 @@ fn unknown_planner_parameter_suggests_the_nearest() {
 
 #[test]
 fn unknown_enum_variant_in_the_planner_parameters() {
-    let text = edited(
-        "params: (extend_step: 0.35, random_goal_roots: false)",
-        "params: (extend_step: 0.35, nn: Bucket, random_goal_roots: false)",
-    );
+    let text = edited("extend_step: 0.35", "extend_step: 0.35, nn: Bucket");
     let e = error(&text);
     assert!(matches!(e, ScenarioError::UnknownVariant { .. }), "{e}");
     let m = message(&e);
@@ -144,10 +138,7 @@ fn unknown_enum_variant_in_the_planner_parameters() {
 
 #[test]
 fn planner_refusing_its_parameter_points_at_it() {
-    let text = edited(
-        "params: (extend_step: 0.35, random_goal_roots: false)",
-        "params: (extend_step: 0.0, random_goal_roots: false)",
-    );
+    let text = edited("extend_step: 0.35", "extend_step: 0.0");
     let e = error(&text);
     assert!(matches!(e, ScenarioError::Plugin { .. }), "{e}");
     assert!(

@@ -135,6 +135,9 @@ pub fn bench(a: &BenchArgs) -> Result<ExitCode, Failure> {
             eprintln!("seed {}: INVALID plan: {v}", r.seed);
         } else if r.kind == OutcomeKind::Solved && !r.has_plan {
             eprintln!("seed {}: reported solved but returned no plan", r.seed);
+        } else if r.kind != OutcomeKind::Solved {
+            // Unsolved seeds are named so they can be rerun with `mopl plan --seed`.
+            eprintln!("seed {}: no plan ({:?})", r.seed, r.kind);
         }
     }
     let solved: Vec<&PlanStats> = results

@@ -50,6 +50,7 @@ pub const ROWS: &[Row] = &[
     row!("Transits", transits, true),
     row!("Pushes", pushes, true),
     row!("Transfers", transfers, true),
+    row!("Restarts", restarts, true),
 ];
 
 /// The `stats` object of the JSON report: one summary per row, keyed as the `PlanStats` fields,
