@@ -65,6 +65,8 @@ pub fn plan(
             break;
         }
     }
-    out.reached = at_target(&cur, target, robot_free, tol);
+    // Reached means exactly: a path is joined at this configuration, and the validator
+    // accepts no gap between segments.
+    out.reached = at_target(&cur, target, robot_free, 0.0);
     out
 }
