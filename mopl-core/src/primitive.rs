@@ -70,6 +70,12 @@ pub trait Primitive: Send + Sync {
     fn name(&self) -> &str;
     /// Transit or transfer.
     fn kind(&self) -> PrimitiveKind;
+    /// True when every straight joint-space line with the objects left in place is a motion
+    /// this primitive could have made, so post-processing may replace runs of its segments by
+    /// shorter straight lines under its name. False (the default) keeps its segments as made.
+    fn straight_line_shortcuts(&self) -> bool {
+        false
+    }
     /// Cheap test: is the pair (from, towards) in the primitive's domain, so that propagating
     /// could make progress? No IK here.
     fn is_useful(&self, from: &Config, towards: &Config, problem: &Problem) -> bool;

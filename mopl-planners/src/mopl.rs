@@ -313,9 +313,15 @@ impl Planner for Mopl {
         let mut found: Option<Trajectory> = None;
         let mut end = OutcomeKind::Solved;
         if problem.goal.contains(&start) {
+            // Already there: a motionless segment of the first transit primitive says so.
+            let name = problem
+                .primitives
+                .iter()
+                .find(|p| p.kind() == PrimitiveKind::Transit)
+                .map_or("transit", |p| p.name());
             found = Some(Trajectory {
                 segments: vec![Segment::line(
-                    "transit",
+                    name,
                     PrimitiveKind::Transit,
                     Contact::Free,
                     start.clone(),
@@ -367,7 +373,12 @@ impl Planner for Mopl {
 
         let trajectory = found.map(|t| {
             let Search { ext, rng, .. } = &mut s;
-            shortcut_transits(t, &mut ext.checker, self.p.shortcut_attempts, rng)
+            let straight = |name: &str| {
+                problem
+                    .primitive(name)
+                    .is_some_and(|p| p.straight_line_shortcuts())
+            };
+            shortcut_transits(t, &mut ext.checker, self.p.shortcut_attempts, rng, straight)
         });
         let mut stats = s.stats;
         stats.vertices = (old_vertices + fwd.len() + bwd.len()) as u64;

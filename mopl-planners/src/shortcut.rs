@@ -1,18 +1,21 @@
-//! Post-processing: random shortcuts inside each run of transit segments (objects fixed), kept
-//! when the straight joint-space line between two of the run's vertices is collision-free.
+//! Post-processing: random shortcuts inside each run of segments of one straight-line transit
+//! primitive (objects fixed), kept when the straight joint-space line between two of the run's
+//! vertices is collision-free.
 
 use mopl_core::{Config, Contact, PrimitiveKind, Rng, Segment, Trajectory};
 use rand::RngExt;
 
 use crate::extend::Checker;
 
-/// Joins each run of consecutive transit segments into one segment and shortens it with
-/// `attempts` random shortcut attempts.
+/// Joins each run of consecutive segments of one primitive for which `straight(name)` holds
+/// (it may move along any straight joint-space line, objects unmoved) into one segment and
+/// shortens it with `attempts` random shortcut attempts. Other segments stay as they are.
 pub fn shortcut_transits(
     traj: Trajectory,
     checker: &mut Checker,
     attempts: usize,
     rng: &mut Rng,
+    straight: impl Fn(&str) -> bool,
 ) -> Trajectory {
     let mut out: Vec<Segment> = Vec::with_capacity(traj.segments.len());
     let mut run: Vec<Segment> = Vec::new();
@@ -35,7 +38,11 @@ pub fn shortcut_transits(
             run.clear();
         };
     for s in traj.segments {
-        if s.contact == Contact::Free {
+        let joins = s.contact == Contact::Free && straight(&s.primitive);
+        if joins && run.last().is_none_or(|r| r.primitive == s.primitive) {
+            run.push(s);
+        } else if joins {
+            flush(&mut run, &mut out, checker, rng);
             run.push(s);
         } else {
             flush(&mut run, &mut out, checker, rng);

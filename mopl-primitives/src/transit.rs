@@ -57,6 +57,10 @@ impl Primitive for Transit {
         PrimitiveKind::Transit
     }
 
+    fn straight_line_shortcuts(&self) -> bool {
+        true
+    }
+
     /// Useful when only the robot differs.
     fn is_useful(&self, from: &Config, towards: &Config, problem: &Problem) -> bool {
         from.robot != towards.robot

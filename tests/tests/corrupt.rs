@@ -13,7 +13,7 @@ use mopl_tests::{build, build_str, run, solved};
 const SCENARIO: &str = "mobile_blocked";
 /// A seed that solves quickly (see solve.rs).
 const SEED: u64 = 11;
-/// Radius of the robot's body and of every package [m].
+/// Radius of the robot's body and of every package (m).
 const RADIUS: f64 = 0.2;
 
 /// The real plan, made once for all tests of this file.
