@@ -25,6 +25,12 @@ pub trait NearestIndex: Send {
     }
 }
 
+/// The tie rule every index shares: is vertex `id` at distance `d` better than `best`? Equal
+/// distances go to the smaller id, so different indexes return identical answers.
+pub fn better(best: Option<(usize, f64)>, id: usize, d: f64) -> bool {
+    best.is_none_or(|(bi, bd)| d < bd || (d == bd && id < bi))
+}
+
 /// The reference: compares against every vertex.
 #[derive(Debug, Default, Clone)]
 pub struct LinearScan {
@@ -52,7 +58,7 @@ impl NearestIndex for LinearScan {
                 },
                 q,
             );
-            if best.is_none_or(|(bi, bd)| d < bd || (d == bd && id < bi)) {
+            if better(best, id, d) {
                 best = Some((id, d));
             }
         }

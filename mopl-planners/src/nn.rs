@@ -12,6 +12,7 @@ use std::num::NonZero;
 
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use mopl_core::metric::{Metric, Query, ToolBox, VertexView};
+use mopl_core::nn::better;
 use mopl_core::{Config, Iso3, NearestIndex, ObjectPose};
 
 /// Vertices that share one assignment of object poses.
@@ -57,11 +58,6 @@ fn key(objects: &[ObjectPose]) -> Vec<u64> {
         .iter()
         .flat_map(|o| [o.x, o.y, o.z, o.yaw].map(f64::to_bits))
         .collect()
-}
-
-/// The best (id, distance) so far, with the linear scan's tie rule.
-fn better(best: Option<(usize, f64)>, id: usize, d: f64) -> bool {
-    best.is_none_or(|(bi, bd)| d < bd || (d == bd && id < bi))
 }
 
 /// Slack for comparing a bound with a distance computed in another order of operations.
