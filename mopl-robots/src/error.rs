@@ -24,4 +24,72 @@ pub enum RobotError {
         /// The value.
         value: f64,
     },
+    /// A robot description file could not be read.
+    #[error("cannot read `{path}`: {reason}")]
+    MissingFile {
+        /// The file.
+        path: std::path::PathBuf,
+        /// What the system said.
+        reason: String,
+    },
+    /// The URDF text is not well-formed or does not follow the URDF schema.
+    #[error("URDF parse error: {reason}")]
+    UrdfParse {
+        /// What the parser said.
+        reason: String,
+    },
+    /// A joint names a link the URDF does not define.
+    #[error("joint `{joint}` names the unknown link `{link}`")]
+    UnknownLink {
+        /// The joint.
+        joint: String,
+        /// The missing link.
+        link: String,
+    },
+    /// A link is the child of two joints: the joints do not form a tree.
+    #[error("link `{link}` has two parent joints, `{first}` and `{second}`")]
+    TwoParents {
+        /// The link.
+        link: String,
+        /// One parent joint.
+        first: String,
+        /// The other parent joint.
+        second: String,
+    },
+    /// The joints form a cycle through `link`.
+    #[error("the joints form a cycle through link `{link}`")]
+    JointCycle {
+        /// A link on the cycle.
+        link: String,
+    },
+    /// The chain's root or tip cannot be determined, or the tip is not below the root.
+    #[error("no chain from `{root}` to `{tip}`: {reason}")]
+    NoChain {
+        /// The root link (or what was asked for).
+        root: String,
+        /// The tip link (or what was asked for).
+        tip: String,
+        /// Why.
+        reason: String,
+    },
+    /// A joint type that serial chains do not support (or that URDF does not know).
+    #[error(
+        "joint `{joint}` has unsupported type `{kind}` (known: revolute, continuous, prismatic, fixed)"
+    )]
+    UnknownJointType {
+        /// The joint.
+        joint: String,
+        /// Its type as written.
+        kind: String,
+    },
+    /// A collision mesh that cannot be used.
+    #[error("link `{link}`: collision mesh `{file}`: {reason}")]
+    Mesh {
+        /// The link.
+        link: String,
+        /// The mesh file as written in the URDF.
+        file: String,
+        /// Why it cannot be used.
+        reason: String,
+    },
 }

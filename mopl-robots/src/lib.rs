@@ -1,11 +1,17 @@
-//! Robot kinematics plugins for mopl. For now: a holonomic planar base.
+//! Robot kinematics plugins for mopl: a holonomic planar base, and serial chains loaded from
+//! URDF with damped-least-squares inverse kinematics.
 //!
 //! The key decision: robots implement `mopl_core::Robot` with forward kinematics that write into
 //! caller-owned buffers, so the planner's hot loop never allocates; inverse kinematics is an
-//! optional capability (`Robot::ik`), analytic where the robot allows it.
+//! optional capability (`Robot::ik`), analytic where the robot allows it (the planar base) and
+//! numeric otherwise (serial chains).
 
 pub mod error;
+pub mod ik;
 pub mod planar;
+pub mod serial;
 
 pub use error::RobotError;
+pub use ik::{ChainIk, DlsIk, DlsParams, Kinematics};
 pub use planar::{PlanarBase, PlanarBaseParams};
+pub use serial::{SerialChain, SerialChainParams};
