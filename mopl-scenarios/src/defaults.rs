@@ -5,7 +5,9 @@ use std::sync::Arc;
 
 use mopl_planners::{Mopl, MoplParams, MoplSampler, MoplSamplerParams, SummedMetric};
 use mopl_primitives::{Push, PushParams, Transit, TransitParams};
-use mopl_robots::{PlanarBase, PlanarBaseParams, RobotError};
+use mopl_robots::serial::KUKA_LWR4_URDF;
+use mopl_robots::{PlanarBase, PlanarBaseParams, RobotError, SerialChain, SerialChainParams};
+use serde::Deserialize;
 
 use crate::error::{PluginError, RegistryError};
 use crate::registry::Registry;
@@ -16,6 +18,17 @@ pub(crate) fn register(r: &mut Registry) -> Result<(), RegistryError> {
         let p: PlanarBaseParams = params.parse()?;
         let robot = PlanarBase::new(p).map_err(robot_error)?;
         Ok(Arc::new(robot))
+    })?;
+    r.register_robot("serial_chain", |params, ctx| {
+        let p: SerialChainSpec = params.parse()?;
+        let robot = match builtin_urdf(&p.urdf) {
+            Some(text) => SerialChain::from_urdf_str(text, None, p.chain),
+            None => SerialChain::from_urdf_file(&ctx.resolve(p.urdf.as_ref()), p.chain),
+        };
+        Ok(Arc::new(robot.map_err(|e| PluginError::Invalid {
+            field: Some("urdf".into()),
+            message: e.to_string(),
+        })?))
     })?;
     r.register_primitive("transit", |params, ctx| {
         let p: TransitParams = params.parse()?;
@@ -42,6 +55,25 @@ pub(crate) fn register(r: &mut Registry) -> Result<(), RegistryError> {
         Ok(Box::new(Mopl::new(ctx.name.clone(), p)?))
     })?;
     Ok(())
+}
+
+/// Parameters of the `serial_chain` robot: where its URDF is and how to cut the chain from it.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SerialChainSpec {
+    /// A built-in model's name (`kuka_lwr4`) or a URDF file, relative to the scenario file.
+    urdf: String,
+    /// Root, tip, tool frame, base pose, self-collision rule, IK settings.
+    #[serde(default)]
+    chain: SerialChainParams,
+}
+
+/// The robot models the project ships, by name.
+fn builtin_urdf(name: &str) -> Option<&'static str> {
+    match name {
+        "kuka_lwr4" => Some(KUKA_LWR4_URDF),
+        _ => None,
+    }
 }
 
 /// Robot errors name the field at fault; keep it so the error points at it.

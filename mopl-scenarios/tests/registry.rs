@@ -186,3 +186,41 @@ fn factories_can_be_tested_alone() {
     assert_eq!(hop.name(), "h");
     assert!(hop_factory(&Params::none(), &FactoryCtx::new("h", None)).is_err());
 }
+
+/// The serial-chain robot from the built-in KUKA model: seven joints, the tool where the model
+/// puts it, and IK through the `Robot` trait.
+#[test]
+fn builds_the_builtin_kuka_arm() {
+    let registry = mopl_scenarios::Registry::with_defaults();
+    let factory = registry.robot("serial_chain").unwrap();
+    let params = mopl_scenarios::registry::Params::from_ron(
+        "(urdf: \"kuka_lwr4\", chain: (tool: ((0.0, 0.0, 0.285), (0.0, 0.0, 0.0))))",
+    )
+    .unwrap();
+    let robot = factory(
+        &params,
+        &mopl_scenarios::registry::FactoryCtx::new("serial_chain", None),
+    )
+    .unwrap();
+    assert_eq!(robot.dof(), 7);
+    let tool = robot.tool_pose(&[0.0; 7]);
+    // The arm stretched upwards: base 0.11 + 0.2 + 0.2 + 0.2 + 0.2 + 0.19 + 0.078 + tool 0.285.
+    assert!((tool.translation.vector.z - 1.463).abs() < 1e-9, "{tool}");
+    assert!(robot.ik().is_some());
+}
+
+/// A URDF file that is not there is an error that names the file, not a panic.
+#[test]
+fn a_missing_urdf_file_is_named() {
+    let registry = mopl_scenarios::Registry::with_defaults();
+    let factory = registry.robot("serial_chain").unwrap();
+    let params =
+        mopl_scenarios::registry::Params::from_ron("(urdf: \"no/such/arm.urdf\")").unwrap();
+    let err = factory(
+        &params,
+        &mopl_scenarios::registry::FactoryCtx::new("serial_chain", None),
+    )
+    .err()
+    .expect("a missing file is an error");
+    assert!(err.to_string().contains("no/such/arm.urdf"), "{err}");
+}
