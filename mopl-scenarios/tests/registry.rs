@@ -220,7 +220,6 @@ fn a_missing_urdf_file_is_named() {
         &params,
         &mopl_scenarios::registry::FactoryCtx::new("serial_chain", None),
     )
-    .err()
-    .expect("a missing file is an error");
+    .expect_err("a missing file is an error");
     assert!(err.to_string().contains("no/such/arm.urdf"), "{err}");
 }
