@@ -355,7 +355,7 @@ mod tests {
     #[test]
     fn defaults_are_registered() {
         let r = Registry::with_defaults();
-        assert_eq!(r.names(PluginKind::Robot), ["planar_base"]);
+        assert_eq!(r.names(PluginKind::Robot), ["planar_base", "serial_chain"]);
         assert_eq!(r.names(PluginKind::Primitive), ["push", "transit"]);
         assert_eq!(r.names(PluginKind::Sampler), ["mopl"]);
         assert_eq!(r.names(PluginKind::Metric), ["summed"]);
