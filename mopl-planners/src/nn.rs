@@ -99,10 +99,7 @@ impl BucketIndex {
             .collect();
         let scan = |b: usize, best: &mut Option<(usize, f64)>| {
             for &id in &self.buckets[b].ids {
-                let d = metric.distance(view(configs, tools, id), q);
-                if better(*best, id, d) {
-                    *best = Some((id, d));
-                }
+                consider(best, id, q, metric, configs, tools);
             }
         };
         // The most promising bucket first gives a tight bound; then every bucket whose bound
@@ -142,10 +139,7 @@ impl BucketIndex {
             if best.is_some_and(|(_, bd)| bounds[b] > bd + slack(bd)) {
                 return;
             }
-            let d = metric.distance(view(configs, tools, id), q);
-            if better(*best, id, d) {
-                *best = Some((id, d));
-            }
+            consider(best, id, q, metric, configs, tools);
         };
         for id in self.built..self.tools.len() {
             eval(id, &mut best);
@@ -184,14 +178,26 @@ impl BucketIndex {
                 let t = &self.tools[id];
                 let gap2 = (t[0] - p[0]).powi(2) + (t[1] - p[1]).powi(2) + (t[2] - p[2]).powi(2);
                 if !beyond(gap2, best) {
-                    let d = metric.distance(view(configs, tools, id), q);
-                    if better(best, id, d) {
-                        best = Some((id, d));
-                    }
+                    consider(&mut best, id, q, metric, configs, tools);
                 }
             }
         }
         best
+    }
+}
+
+/// Measures vertex `id` and keeps it in `best` when it is better (the shared tie rule).
+fn consider(
+    best: &mut Option<(usize, f64)>,
+    id: usize,
+    q: &Query,
+    metric: &dyn Metric,
+    configs: &[Config],
+    tools: &[Iso3],
+) {
+    let d = metric.distance(view(configs, tools, id), q);
+    if better(*best, id, d) {
+        *best = Some((id, d));
     }
 }
 
