@@ -31,15 +31,38 @@ pub fn better(best: Option<(usize, f64)>, id: usize, d: f64) -> bool {
     best.is_none_or(|(bi, bd)| d < bd || (d == bd && id < bi))
 }
 
-/// The reference: compares against every vertex.
+/// Measures vertex `id` against `q` and keeps it in `best` when it is better (the shared tie
+/// rule); the step every index repeats for the vertices it cannot exclude.
+pub fn consider(
+    best: &mut Option<(usize, f64)>,
+    id: usize,
+    q: &Query,
+    metric: &dyn Metric,
+    configs: &[Config],
+    tools: &[Iso3],
+) {
+    let d = metric.distance(
+        VertexView {
+            config: &configs[id],
+            tool: &tools[id],
+        },
+        q,
+    );
+    if better(*best, id, d) {
+        *best = Some((id, d));
+    }
+}
+
+/// The reference: compares against every vertex. Ids are dense, so a count is all it keeps.
 #[derive(Debug, Default, Clone)]
 pub struct LinearScan {
-    ids: Vec<usize>,
+    len: usize,
 }
 
 impl NearestIndex for LinearScan {
     fn insert(&mut self, id: usize, _config: &Config, _tool: &Iso3) {
-        self.ids.push(id);
+        debug_assert_eq!(id, self.len, "ids are dense");
+        self.len = id + 1;
     }
 
     fn nearest(
@@ -49,23 +72,14 @@ impl NearestIndex for LinearScan {
         configs: &[Config],
         tools: &[Iso3],
     ) -> Option<(usize, f64)> {
-        let mut best: Option<(usize, f64)> = None;
-        for &id in &self.ids {
-            let d = metric.distance(
-                VertexView {
-                    config: &configs[id],
-                    tool: &tools[id],
-                },
-                q,
-            );
-            if better(best, id, d) {
-                best = Some((id, d));
-            }
+        let mut best = None;
+        for id in 0..self.len {
+            consider(&mut best, id, q, metric, configs, tools);
         }
         best
     }
 
     fn len(&self) -> usize {
-        self.ids.len()
+        self.len
     }
 }

@@ -11,8 +11,8 @@ use std::collections::HashMap;
 use std::num::NonZero;
 
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
-use mopl_core::metric::{Metric, Query, ToolBox, VertexView};
-use mopl_core::nn::better;
+use mopl_core::metric::{Metric, Query, ToolBox};
+use mopl_core::nn::consider;
 use mopl_core::{Config, Iso3, NearestIndex, ObjectPose};
 
 /// Vertices that share one assignment of object poses.
@@ -183,28 +183,6 @@ impl BucketIndex {
             }
         }
         best
-    }
-}
-
-/// Measures vertex `id` and keeps it in `best` when it is better (the shared tie rule).
-fn consider(
-    best: &mut Option<(usize, f64)>,
-    id: usize,
-    q: &Query,
-    metric: &dyn Metric,
-    configs: &[Config],
-    tools: &[Iso3],
-) {
-    let d = metric.distance(view(configs, tools, id), q);
-    if better(*best, id, d) {
-        *best = Some((id, d));
-    }
-}
-
-fn view<'a>(configs: &'a [Config], tools: &'a [Iso3], id: usize) -> VertexView<'a> {
-    VertexView {
-        config: &configs[id],
-        tool: &tools[id],
     }
 }
 
