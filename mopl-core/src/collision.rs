@@ -516,6 +516,35 @@ impl CollisionWorld {
             .fold(f64::INFINITY, f64::min)
     }
 
+    /// The nearest pair of points of bodies `a` and `b` within `margin` of each other (or
+    /// overlapping): the distance (negative when they overlap), the point on `a`, the point on
+    /// `b`; `None` when they are farther apart than `margin`. A measurement, not counted.
+    pub fn closest_points(
+        &self,
+        link_poses: &[Iso3],
+        objects: &[ObjectPose],
+        a: BodyId,
+        b: BodyId,
+        margin: f64,
+    ) -> Option<(f64, Point3, Point3)> {
+        let (ba, pa) = self.body_at(link_poses, objects, a);
+        let (bb, pb) = self.body_at(link_poses, objects, b);
+        let point = |v: PVec3| Point3::new(v.x, v.y, v.z);
+        let mut best: Option<(f64, Point3, Point3)> = None;
+        for x in &ba.parts {
+            for y in &bb.parts {
+                let px = to_pose(&(pa * x.local)) * x.fix;
+                let py = to_pose(&(pb * y.local)) * y.fix;
+                if let Ok(Some(c)) = query::contact(&px, &*x.shape, &py, &*y.shape, margin)
+                    && best.is_none_or(|b| c.dist < b.0)
+                {
+                    best = Some((c.dist, point(c.point1), point(c.point2)));
+                }
+            }
+        }
+        best
+    }
+
     /// A body and its world pose.
     fn body_at(&self, link_poses: &[Iso3], objects: &[ObjectPose], id: BodyId) -> (&Body, Iso3) {
         match id {

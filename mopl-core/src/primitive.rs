@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 use crate::Rng;
 use crate::problem::Problem;
 use crate::robot::IkGoal;
-use crate::space::Config;
+use crate::space::{Config, ObjectPose};
 use crate::trajectory::Segment;
 
 /// Transit primitives leave every object where it is; transfer primitives move one.
@@ -82,4 +82,17 @@ pub trait Primitive: Send + Sync {
     /// A motion in empty space from `from` towards `towards`; partial when, for example, IK
     /// fails or a maximum length applies.
     fn propagate(&self, from: &Config, towards: &Config, ctx: &mut PropagateCtx) -> Propagation;
+    /// A robot configuration, found from `seed`, in which this primitive holds `object` at
+    /// `pose` in free space, for samplers that place held objects in the free-space box. `None`
+    /// (the default) when the primitive does not hold objects or no such configuration was found.
+    fn hold_config(
+        &self,
+        object: usize,
+        pose: &ObjectPose,
+        seed: &[f64],
+        ctx: &mut PropagateCtx,
+    ) -> Option<Vec<f64>> {
+        let _ = (object, pose, seed, ctx);
+        None
+    }
 }

@@ -16,8 +16,6 @@ use crate::trajectory::{Contact, Segment, Trajectory};
 
 /// Tolerance of the joint-limit test, as `Problem::new` uses for the start.
 const LIMIT_TOLERANCE: f64 = 1e-9;
-/// Largest change of a held object's yaw relative to the tool (rad).
-const GRASP_ANGLE_TOLERANCE: f64 = 1e-6;
 /// A piece needing more check points than this is refused rather than checked: it cannot come
 /// from a sensible plan and would stall the validator.
 const MAX_CHECKS_PER_PIECE: f64 = 1e7;
@@ -35,8 +33,13 @@ pub struct ValidationOptions {
     /// objects that must not move).
     pub continuity_tolerance: f64,
     /// Largest distance (m) of a pushed object from its straight line (and backwards motion
-    /// along it); ten times this bounds the drift of a held object in the grasp.
+    /// along it).
     pub line_tolerance: f64,
+    /// Largest drift of a held object in the grasp at any check point, in metres and in
+    /// radians. Arms carry objects along straight tool paths by IK at closely spaced
+    /// waypoints; between two of them the joints move on a straight line, so the tool strays
+    /// from the path by a second-order amount.
+    pub grasp_tolerance: f64,
 }
 
 impl Default for ValidationOptions {
@@ -46,6 +49,7 @@ impl Default for ValidationOptions {
             contact_tolerance: 0.02,
             continuity_tolerance: 1e-9,
             line_tolerance: 1e-6,
+            grasp_tolerance: 5e-4,
         }
     }
 }
@@ -185,12 +189,26 @@ pub enum ViolationKind {
         /// Gap between the object and the nearest tool link (m).
         gap: f64,
     },
-    /// The tool is not behind the pushed object with respect to the push direction.
+    /// The robot touches the pushed object from the wrong side: the nearest point of its tool
+    /// links is not behind the object's centre along the push direction.
     PushWrongSide {
         /// The object.
         object: String,
-        /// How far the object's centre is ahead of the tool frame along the push (m); ≤ 0.
+        /// How far the object's centre is ahead of that point along the push (m); ≤ 0.
         lead: f64,
+    },
+    /// A held segment starts with the object neither resting on a support (a pickup) nor held
+    /// the same way at the end of the previous segment (a carry continued).
+    GraspInMidAir {
+        /// The object.
+        object: String,
+    },
+    /// A held segment starts with the object out of the hand's reach.
+    GraspOutOfReach {
+        /// The object.
+        object: String,
+        /// Gap between the object and the nearest tool link (m).
+        gap: f64,
     },
     /// A held object moves relative to the tool.
     GraspSlipped {
@@ -293,6 +311,14 @@ impl fmt::Display for Violation {
                 f,
                 "the tool is not behind pushed `{object}` (object leads by {lead:.4} m)"
             ),
+            K::GraspInMidAir { object } => write!(
+                f,
+                "`{object}` is grasped away from any support and not held so before"
+            ),
+            K::GraspOutOfReach { object, gap } => write!(
+                f,
+                "held `{object}` is out of the hand's reach (gap {gap:.4} m)"
+            ),
             K::GraspSlipped {
                 object,
                 offset,
@@ -357,6 +383,7 @@ pub fn validate(
         links: vec![Iso3::identity(); problem.robot.links().len()],
         allowed: Vec::new(),
         supports: vec![false; problem.supports.len()],
+        last_hold: None,
         checks: 0,
     };
     let mut buf = problem.start.clone();
@@ -419,6 +446,8 @@ struct Validator<'a> {
     allowed: Vec<(BodyId, BodyId)>,
     /// For a push: the supports that have held the object at every check point so far.
     supports: Vec<bool>,
+    /// The object held at the end of the previous segment, with its grasp.
+    last_hold: Option<(usize, Iso3)>,
     checks: u64,
 }
 
@@ -498,6 +527,13 @@ impl Validator<'_> {
 
         self.allowed = CollisionWorld::allowed_pairs(&*p.robot, &seg.contact);
         let mut mode = self.mode(seg);
+        if let Mode::Hold { object, grasp } = &mode {
+            self.hold_start(seg, *object, grasp).map_err(|k| (0.0, k))?;
+        }
+        self.last_hold = match &mode {
+            Mode::Hold { object, grasp } => Some((*object, *grasp)),
+            _ => None,
+        };
         for (k, w) in seg.waypoints.windows(2).enumerate() {
             let delta = w[0].max_delta(&w[1]);
             let steps = (delta / self.step).ceil();
@@ -525,6 +561,46 @@ impl Validator<'_> {
             }
         }
         Ok(())
+    }
+
+    /// A held segment starts from a grasp: the object rests on a support (a pickup) or the
+    /// previous segment held it the same way (a carry continued), and the hand reaches it.
+    fn hold_start(&mut self, seg: &Segment, i: usize, grasp: &Iso3) -> Result<(), ViolationKind> {
+        let p = self.problem;
+        let start = seg.start();
+        let name = || p.objects[i].name.clone();
+        let resting = p.support_of(&start.objects[i]).is_some();
+        let continued = self.last_hold.is_some_and(|(o, g)| {
+            o == i
+                && (g.translation.vector - grasp.translation.vector).norm()
+                    <= self.opts.grasp_tolerance
+                && g.rotation.angle_to(&grasp.rotation) <= self.opts.grasp_tolerance
+        });
+        if !resting && !continued {
+            return Err(ViolationKind::GraspInMidAir { object: name() });
+        }
+        p.robot.link_poses(&start.robot, &mut self.links);
+        let gap = self.tool_gap(&start.objects, i);
+        if gap.is_nan() || gap > self.opts.contact_tolerance {
+            return Err(ViolationKind::GraspOutOfReach {
+                object: name(),
+                gap,
+            });
+        }
+        Ok(())
+    }
+
+    /// The gap between object `i` and the nearest tool link, the links at `self.links`.
+    fn tool_gap(&self, objects: &[crate::ObjectPose], i: usize) -> f64 {
+        let p = self.problem;
+        p.robot
+            .tool_links()
+            .iter()
+            .map(|&l| {
+                p.world
+                    .distance(&self.links, objects, BodyId::Link(l), BodyId::Object(i))
+            })
+            .fold(f64::INFINITY, f64::min)
     }
 
     /// The mode of `seg`, its state initialised from the segment's ends.
@@ -658,18 +734,7 @@ impl Validator<'_> {
                 if !on_one {
                     return Err(ViolationKind::PushOffSupport { object: name() });
                 }
-                let gap = robot
-                    .tool_links()
-                    .iter()
-                    .map(|&l| {
-                        p.world.distance(
-                            &self.links,
-                            &q.objects,
-                            BodyId::Link(l),
-                            BodyId::Object(i),
-                        )
-                    })
-                    .fold(f64::INFINITY, f64::min);
+                let gap = self.tool_gap(&q.objects, i);
                 if gap.is_nan() || gap > self.opts.contact_tolerance {
                     return Err(ViolationKind::LostContact {
                         object: name(),
@@ -677,8 +742,24 @@ impl Validator<'_> {
                     });
                 }
                 if *moves {
-                    let tool = robot.tool_pose(&q.robot).translation.vector;
-                    let lead = (o.x - tool.x) * dir.0 + (o.y - tool.y) * dir.1;
+                    // The tool's point nearest to the object must be behind its centre.
+                    let margin = self.opts.contact_tolerance;
+                    let lead = robot
+                        .tool_links()
+                        .iter()
+                        .filter_map(|&l| {
+                            p.world.closest_points(
+                                &self.links,
+                                &q.objects,
+                                BodyId::Link(l),
+                                BodyId::Object(i),
+                                margin,
+                            )
+                        })
+                        .min_by(|a, b| a.0.total_cmp(&b.0))
+                        .map_or(f64::NAN, |(_, on_tool, _)| {
+                            (o.x - on_tool.x) * dir.0 + (o.y - on_tool.y) * dir.1
+                        });
                     if lead.is_nan() || lead <= 0.0 {
                         return Err(ViolationKind::PushWrongSide {
                             object: name(),
@@ -693,7 +774,7 @@ impl Validator<'_> {
                 let now = robot.tool_pose(&q.robot).inverse() * q.objects[i].isometry();
                 let offset = (now.translation.vector - grasp.translation.vector).norm();
                 let angle = grasp.rotation.angle_to(&now.rotation);
-                if offset > 10.0 * self.opts.line_tolerance || angle > GRASP_ANGLE_TOLERANCE {
+                if offset > self.opts.grasp_tolerance || angle > self.opts.grasp_tolerance {
                     return Err(ViolationKind::GraspSlipped {
                         object: p.objects[i].name.clone(),
                         offset,

@@ -202,8 +202,13 @@ impl<'a> Extender<'a> {
         let mut last = at;
         let mut current: Option<(usize, u64, Scope)> = None;
         let mut clear = 0.0;
-        for (i, from, to) in pieces {
+        // Waypoints passed since the last vertex: an edge keeps the curve it follows, so
+        // vertices are spaced by `extend_step` however densely a primitive sets waypoints.
+        let mut trail: Vec<Config> = Vec::new();
+        let mut since = 0.0;
+        for (p, &(i, from, to)) in pieces.iter().enumerate() {
             let seg = &segments[i];
+            let ends_segment = pieces.get(p + 1).is_none_or(|next| next.0 != i);
             let n = steps(from, to, resolution);
             if current.as_ref().is_none_or(|c| c.0 != i) {
                 // A new contact state: the start's clearance under its scope.
@@ -211,6 +216,8 @@ impl<'a> Extender<'a> {
                 let cap = 2.0 * self.checker.displacement(from, to, &scope) / n as f64;
                 clear = self.checker.clearance(from, &scope, cap);
                 current = Some((i, self.origin(), scope));
+                trail.clear();
+                since = 0.0;
             }
             let (_, origin, scope) = current.as_ref().expect("set above");
             let origin = *origin;
@@ -218,7 +225,6 @@ impl<'a> Extender<'a> {
                 return ext;
             }
             let piece = from.max_delta(to) / n as f64;
-            let mut since = 0.0;
             let mut prev = from.clone();
             let mut c = from.clone();
             for k in 1..=n {
@@ -227,15 +233,22 @@ impl<'a> Extender<'a> {
                     Some(cc) => clear = cc,
                     None => {
                         if prev != tree.configs[last] {
-                            self.add(tree, last, prev, seg, origin, &mut ext);
+                            if k == 1 {
+                                // `prev` is the piece's start, already in the trail.
+                                trail.pop();
+                            }
+                            self.add(tree, last, prev, &trail, seg, origin, &mut ext);
                         }
                         return ext;
                     }
                 }
                 since += piece;
-                if since >= self.extend_step - 1e-12 || k == n {
-                    last = self.add(tree, last, c.clone(), seg, origin, &mut ext);
+                if since >= self.extend_step - 1e-12 || (k == n && ends_segment) {
+                    last = self.add(tree, last, c.clone(), &trail, seg, origin, &mut ext);
+                    trail.clear();
                     since = 0.0;
+                } else if k == n {
+                    trail.push(c.clone());
                 }
                 std::mem::swap(&mut prev, &mut c);
             }
@@ -249,26 +262,31 @@ impl<'a> Extender<'a> {
         self.next_origin
     }
 
-    /// Adds `c` as a child of `parent`, the edge's motion forward in time.
+    /// Adds `c` as a child of `parent`, reached through the waypoints `trail` (in the order
+    /// they were checked); the edge's motion runs forward in time.
+    #[allow(clippy::too_many_arguments)]
     fn add(
         &mut self,
         tree: &mut Tree,
         parent: usize,
         c: Config,
+        trail: &[Config],
         seg: &Segment,
         origin: u64,
         ext: &mut Extension,
     ) -> usize {
-        let p = tree.configs[parent].clone();
-        let (a, b) = match tree.direction {
-            Direction::Forward => (p, c.clone()),
-            Direction::Backward => (c.clone(), p),
-        };
+        let mut waypoints = Vec::with_capacity(trail.len() + 2);
+        waypoints.push(tree.configs[parent].clone());
+        waypoints.extend_from_slice(trail);
+        waypoints.push(c.clone());
+        if tree.direction == Direction::Backward {
+            waypoints.reverse();
+        }
         let piece = Segment {
             primitive: seg.primitive.clone(),
             kind: seg.kind,
             contact: seg.contact,
-            waypoints: vec![a, b],
+            waypoints,
         };
         let tool = self.checker.problem.robot.tool_pose(&c.robot);
         let id = tree.add(c, tool, Some(parent), Some(Edge { piece, origin }));

@@ -267,7 +267,7 @@ fn assemble(edges: &[&Edge]) -> Trajectory {
     for e in edges {
         match segments.last_mut() {
             Some(s) if last_origin == Some(e.origin) => {
-                s.waypoints.push(e.piece.end().clone());
+                s.waypoints.extend_from_slice(&e.piece.waypoints[1..]);
             }
             _ => segments.push(e.piece.clone()),
         }

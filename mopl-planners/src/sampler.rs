@@ -2,7 +2,7 @@
 //! other subspace to its start, its goal, or leave it undefined.
 
 use mopl_core::metric::Direction;
-use mopl_core::{ObjectPose, Problem, Rng, Sample, Sampler};
+use mopl_core::{ObjectPose, Problem, PropagateCtx, Rng, Sample, Sampler};
 use rand::RngExt;
 use serde::Deserialize;
 
@@ -81,6 +81,38 @@ impl MoplSampler {
 }
 
 impl MoplSampler {
+    /// With probability 1 / (S + 1), S the number of supports, object `i` held somewhere in the
+    /// free-space box and the robot grasping it there (by a primitive that can hold objects,
+    /// solving IK from a random configuration); `None` otherwise, or when IK fails.
+    fn held_in_free_space(
+        &self,
+        problem: &Problem,
+        i: usize,
+        rng: &mut Rng,
+    ) -> Option<(ObjectPose, Vec<f64>)> {
+        let bx = problem.sampling_box?;
+        if !rng.random_bool(1.0 / (problem.supports.len() + 1) as f64) {
+            return None;
+        }
+        let mut c = [0.0; 3];
+        for (k, v) in c.iter_mut().enumerate() {
+            let (lo, hi) = (bx.min[k], bx.max[k]);
+            *v = if hi > lo {
+                rng.random_range(lo..=hi)
+            } else {
+                lo
+            };
+        }
+        let pose = ObjectPose::new(c[0], c[1], c[2], problem.start.objects[i].yaw);
+        let seed = self.robot(problem, rng);
+        let mut ctx = PropagateCtx::new(problem, rng);
+        problem
+            .primitives
+            .iter()
+            .find_map(|p| p.hold_config(i, &pose, &seed, &mut ctx))
+            .map(|q| (pose, q))
+    }
+
     /// A non-focused object: its start pose, its goal pose, or undefined.
     fn other_object(
         &self,
@@ -127,9 +159,14 @@ impl Sampler for MoplSampler {
         };
         match focus {
             Some(i) => {
-                s.objects[i] = Some(self.object_pose(problem, i, rng));
-                if goal_fixed && rng.random_bool(self.p.focus_robot_goal) {
-                    s.robot = Some(robot_goal());
+                if let Some((pose, q)) = self.held_in_free_space(problem, i, rng) {
+                    s.objects[i] = Some(pose);
+                    s.robot = Some(q);
+                } else {
+                    s.objects[i] = Some(self.object_pose(problem, i, rng));
+                    if goal_fixed && rng.random_bool(self.p.focus_robot_goal) {
+                        s.robot = Some(robot_goal());
+                    }
                 }
             }
             None => {

@@ -55,16 +55,7 @@ fn mobile_blocked() -> Problem {
         })
         .collect();
     let transit = Transit::new("transit", TransitParams::default());
-    let push = Push::new(
-        "push",
-        PushParams {
-            stand_off: 0.41,
-            height_offset: 0.0,
-            max_length: f64::INFINITY,
-        },
-        transit.clone(),
-    )
-    .unwrap();
+    let push = Push::new("push", PushParams::new(0.41), transit.clone()).unwrap();
     let mut goal_objects = vec![ObjectGoal::FREE; 4];
     goal_objects[2] = ObjectGoal::at(-0.9, -0.9, 0.5);
     Problem::new(ProblemParts {

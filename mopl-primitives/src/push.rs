@@ -1,14 +1,18 @@
-//! `Push` for a mobile robot: stand behind the object at a stand-off along the push direction,
-//! reach that pose by a nested `Transit`, then push straight; the object slides on its support.
+//! `Push`: stand behind the object at a stand-off along the push direction, reach that pose by a
+//! nested `Transit` (and for arms a short straight approach), then push straight; the object
+//! slides on its support. A round base pushes along one joint-space line; an arm holds its hand
+//! at a set orientation and follows the push as a Cartesian line by IK.
 
 use mopl_core::robot::{IkGoal, Orientation};
 use mopl_core::{
     Config, Contact, ObjectPose, Point3, Primitive, PrimitiveKind, Problem, PropagateCtx,
     Propagation, Segment,
 };
+use nalgebra::{Translation3, UnitQuaternion};
 use serde::Deserialize;
 
 use crate::Transit;
+use crate::cartesian::{self, CartesianParams, follow, max_joint_delta, pose_goal};
 
 fn default_max_length() -> f64 {
     f64::INFINITY
@@ -26,6 +30,64 @@ pub struct PushParams {
     /// Longest push one application makes (m); longer pushes are partial.
     #[serde(default = "default_max_length")]
     pub max_length: f64,
+    /// For arms: the hand's orientation relative to the push direction, which decides the hand
+    /// surface that touches (fingertips, palm, the back of a finger). `None` lets IK choose (a
+    /// round base has no orientation).
+    #[serde(default)]
+    pub hand: Option<HandParams>,
+    /// For arms: follow the push as a straight Cartesian line by IK at these settings. `None`
+    /// pushes along one straight joint-space line (right for a base whose joints are x and y).
+    #[serde(default)]
+    pub cartesian: Option<CartesianParams>,
+    /// Largest motion of any joint during one push (rad or m); the push stops there.
+    #[serde(default = "default_max_length")]
+    pub max_joint_motion: f64,
+    /// The pushing pose is approached in a straight line from this far behind it along the push
+    /// direction (m); 0 goes there directly.
+    #[serde(default)]
+    pub approach: f64,
+    /// ... and from this far above it (m), for hands that close around the object.
+    #[serde(default)]
+    pub approach_height: f64,
+}
+
+impl PushParams {
+    /// A round body's push: `stand_off` behind the object's centre, level with it, unlimited.
+    pub fn new(stand_off: f64) -> PushParams {
+        PushParams {
+            stand_off,
+            height_offset: 0.0,
+            max_length: f64::INFINITY,
+            hand: None,
+            cartesian: None,
+            max_joint_motion: f64::INFINITY,
+            approach: 0.0,
+            approach_height: 0.0,
+        }
+    }
+}
+
+/// The hand's orientation while pushing: its tool z axis turned `yaw` from the push direction
+/// and tilted `tilt` below the horizontal, then turned `roll` about itself (all rad).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct HandParams {
+    /// Turn of the tool axis from the push direction about the vertical.
+    pub yaw: f64,
+    /// Tilt of the tool axis below the horizontal.
+    pub tilt: f64,
+    /// Turn of the hand about its own axis.
+    pub roll: f64,
+}
+
+impl HandParams {
+    /// The tool orientation for pushing along the horizontal direction `dir`.
+    fn orientation(&self, dir: (f64, f64)) -> UnitQuaternion<f64> {
+        let heading = dir.1.atan2(dir.0);
+        UnitQuaternion::from_euler_angles(0.0, 0.0, heading + self.yaw)
+            * UnitQuaternion::from_euler_angles(0.0, std::f64::consts::FRAC_PI_2 + self.tilt, 0.0)
+            * UnitQuaternion::from_euler_angles(0.0, 0.0, self.roll)
+    }
 }
 
 /// Pushes one object in a straight line on its support.
@@ -46,11 +108,40 @@ impl Push {
         params: PushParams,
         transit: Transit,
     ) -> Result<Self, String> {
-        if !(params.stand_off.is_finite() && params.stand_off > 0.0) {
+        // A hand may hold its tool frame level with or past the object's centre (a palm push
+        // with the fingers around the object); a round body must stand behind it.
+        let stand_ok = match params.hand {
+            Some(_) => params.stand_off.is_finite(),
+            None => params.stand_off.is_finite() && params.stand_off > 0.0,
+        };
+        if !stand_ok {
             return Err(format!(
-                "stand_off must be a finite number > 0, got {}",
+                "stand_off must be a finite number{}, got {}",
+                if params.hand.is_some() { "" } else { " > 0" },
                 params.stand_off
             ));
+        }
+        if let Some(c) = &params.cartesian {
+            c.check()?;
+        }
+        if params.max_joint_motion.is_nan() || params.max_joint_motion <= 0.0 {
+            return Err(format!(
+                "max_joint_motion must be > 0, got {}",
+                params.max_joint_motion
+            ));
+        }
+        for (n, v) in [
+            ("approach", params.approach),
+            ("approach_height", params.approach_height),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(format!("{n} must be a finite number >= 0, got {v}"));
+            }
+        }
+        if let Some(h) = &params.hand
+            && ![h.yaw, h.tilt, h.roll].iter().all(|v| v.is_finite())
+        {
+            return Err("hand yaw, tilt and roll must be finite".into());
         }
         if params.max_length.is_nan() || params.max_length <= 0.0 {
             return Err(format!("max_length must be > 0, got {}", params.max_length));
@@ -84,7 +175,10 @@ impl Push {
                 at.y - self.params.stand_off * dir.1,
                 at.z + self.params.height_offset,
             ),
-            orientation: Orientation::Free,
+            orientation: match &self.params.hand {
+                Some(h) => Orientation::Fixed(h.orientation(dir)),
+                None => Orientation::Free,
+            },
         }
     }
 }
@@ -138,27 +232,102 @@ impl Primitive for Push {
         let Some(q_stand) = ctx.solve_ik(&self.tool_goal(&a, dir), &from.robot) else {
             return Propagation::default();
         };
-        let Some(q_end) = ctx.solve_ik(&self.tool_goal(&end, dir), &q_stand) else {
-            return Propagation::default();
-        };
-        let mut segments: Vec<Segment> = self.transit.line_to(from, &q_stand).into_iter().collect();
-        let stand = Config {
-            robot: q_stand,
+        let mut segments: Vec<Segment> = Vec::new();
+        let objects_at = |q: Vec<f64>| Config {
+            robot: q,
             objects: from.objects.clone(),
         };
-        let mut pushed = Config {
-            robot: q_end,
-            objects: from.objects.clone(),
+        let Some(c) = self.params.cartesian else {
+            // One joint-space line: the base's joints are its position, so this is straight.
+            let Some(q_end) = ctx.solve_ik(&self.tool_goal(&end, dir), &q_stand) else {
+                return Propagation::default();
+            };
+            segments.extend(self.transit.line_to(from, &q_stand));
+            let mut pushed = objects_at(q_end);
+            pushed.objects[i] = end;
+            let reached = pushed.approx_eq(towards, 0.0);
+            segments.push(Segment::line(
+                &self.name,
+                PrimitiveKind::Transfer,
+                Contact::Push { object: i },
+                objects_at(q_stand),
+                pushed,
+            ));
+            return Propagation { segments, reached };
         };
-        pushed.objects[i] = end;
-        let reached = pushed.approx_eq(towards, 0.0);
-        segments.push(Segment::line(
-            &self.name,
-            PrimitiveKind::Transfer,
-            Contact::Push { object: i },
-            stand,
-            pushed,
-        ));
+        let robot = &*problem.robot;
+        let t_stand = robot.tool_pose(&q_stand);
+        let q_at = if self.params.approach > 0.0 || self.params.approach_height > 0.0 {
+            let back = Translation3::new(
+                -self.params.approach * dir.0,
+                -self.params.approach * dir.1,
+                self.params.approach_height,
+            );
+            let t_pre = back * t_stand;
+            let Some(q_pre) = ctx.solve_ik(&pose_goal(&t_pre), &q_stand) else {
+                return Propagation::default();
+            };
+            segments.extend(self.transit.line_to(from, &q_pre));
+            let n = cartesian::points(&t_pre, &t_stand, &c);
+            let path = follow(ctx, &q_pre, n, &c, |s| {
+                cartesian::interpolate(&t_pre, &t_stand, s)
+            });
+            let complete = path.last().is_some_and(|(s, _)| *s >= 1.0);
+            let mut waypoints = vec![objects_at(q_pre)];
+            waypoints.extend(path.into_iter().map(|(_, q)| objects_at(q)));
+            let q_at = waypoints.last().expect("not empty").robot.clone();
+            if waypoints.len() > 1 {
+                segments.push(Segment {
+                    primitive: self.name.clone(),
+                    kind: PrimitiveKind::Transit,
+                    contact: Contact::Free,
+                    waypoints,
+                });
+            }
+            if !complete {
+                return Propagation {
+                    segments,
+                    reached: false,
+                };
+            }
+            q_at
+        } else {
+            segments.extend(self.transit.line_to(from, &q_stand));
+            q_stand
+        };
+        let t0 = robot.tool_pose(&q_at);
+        let t1 = Translation3::new(dir.0 * length, dir.1 * length, 0.0) * t0;
+        let n = cartesian::points(&t0, &t1, &c);
+        let path = follow(ctx, &q_at, n, &c, |s| cartesian::interpolate(&t0, &t1, s));
+        let mut waypoints = vec![objects_at(q_at.clone())];
+        for (s, q) in path {
+            if max_joint_delta(&q_at, &q) > self.params.max_joint_motion {
+                break;
+            }
+            let mut w = objects_at(q);
+            w.objects[i] = if s >= 1.0 {
+                end
+            } else {
+                ObjectPose::new(
+                    a.x + dir.0 * length * s,
+                    a.y + dir.1 * length * s,
+                    a.z,
+                    a.yaw,
+                )
+            };
+            waypoints.push(w);
+        }
+        if waypoints.len() > 1 {
+            segments.push(Segment {
+                primitive: self.name.clone(),
+                kind: PrimitiveKind::Transfer,
+                contact: Contact::Push { object: i },
+                waypoints,
+            });
+        }
+        let reached = segments
+            .last()
+            .is_some_and(|s| s.end().approx_eq(towards, 0.0));
         Propagation { segments, reached }
     }
 }

@@ -61,9 +61,11 @@ impl Primitive for Transit {
         true
     }
 
-    /// Useful when only the robot differs.
+    /// Useful when only the robot differs and nothing is held (every object rests on a
+    /// support: a transit cannot let go of an object in the air).
     fn is_useful(&self, from: &Config, towards: &Config, problem: &Problem) -> bool {
         from.robot != towards.robot
+            && from.objects.iter().all(|o| problem.support_of(o).is_some())
             && from
                 .moved_objects(towards, problem.tolerance)
                 .next()

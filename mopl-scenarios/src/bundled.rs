@@ -11,6 +11,7 @@ const BUNDLED: &[(&str, &str)] = &[
         "mobile_blocked_3",
         include_str!("../scenarios/mobile_blocked_3.ron"),
     ),
+    ("kuka_table", include_str!("../scenarios/kuka_table.ron")),
 ];
 
 /// The names of the bundled scenarios.

@@ -4,7 +4,10 @@
 use std::sync::Arc;
 
 use mopl_planners::{Mopl, MoplParams, MoplSampler, MoplSamplerParams, SummedMetric};
-use mopl_primitives::{Push, PushParams, Transit, TransitParams};
+use mopl_primitives::{
+    Pickup, PickupParams, Push, PushParams, TransferRigid, TransferRigidParams, Transit,
+    TransitParams,
+};
 use mopl_robots::serial::KUKA_LWR4_URDF;
 use mopl_robots::{PlanarBase, PlanarBaseParams, RobotError, SerialChain, SerialChainParams};
 use serde::Deserialize;
@@ -39,6 +42,16 @@ pub(crate) fn register(r: &mut Registry) -> Result<(), RegistryError> {
         // The nested transit reaches the pushing pose; its segments are labelled `transit`.
         let transit = Transit::new("transit", TransitParams::default());
         Ok(Box::new(Push::new(ctx.name.clone(), p, transit)?))
+    })?;
+    r.register_primitive("pickup", |params, ctx| {
+        let p: PickupParams = params.parse()?;
+        // The nested transit reaches the pre-grasp pose; its segments are labelled `transit`.
+        let transit = Transit::new("transit", TransitParams::default());
+        Ok(Box::new(Pickup::new(ctx.name.clone(), p, transit)?))
+    })?;
+    r.register_primitive("transfer_rigid", |params, ctx| {
+        let p: TransferRigidParams = params.parse()?;
+        Ok(Box::new(TransferRigid::new(ctx.name.clone(), p)?))
     })?;
     r.register_sampler("mopl", |params, ctx| {
         let p: MoplSamplerParams = params.parse()?;

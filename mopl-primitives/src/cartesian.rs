@@ -1,0 +1,120 @@
+//! Cartesian motion for arms: the tool follows a straight line (and a linear turn) by inverse
+//! kinematics at closely spaced points, each solve warm-started from the last.
+
+use mopl_core::robot::{IkGoal, Orientation};
+use mopl_core::{Iso3, Point3, PropagateCtx};
+use nalgebra::UnitQuaternion;
+use serde::Deserialize;
+
+/// How finely a Cartesian motion is followed.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CartesianParams {
+    /// Largest tool translation between two IK points (m).
+    pub step: f64,
+    /// Largest change of any joint between two IK points (rad or m). A larger jump means IK
+    /// switched branches or met a singularity; the motion stops there. It also bounds how far
+    /// the straight joint-space pieces between IK points stray from the Cartesian path.
+    pub max_joint_step: f64,
+}
+
+impl Default for CartesianParams {
+    fn default() -> Self {
+        CartesianParams {
+            step: 0.01,
+            max_joint_step: 0.02,
+        }
+    }
+}
+
+impl CartesianParams {
+    /// Checks that both values are finite and positive.
+    pub fn check(&self) -> Result<(), String> {
+        for (n, v) in [("step", self.step), ("max_joint_step", self.max_joint_step)] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(format!("{n} must be a finite number > 0, got {v}"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// An IK goal for exactly the pose `t`.
+pub fn pose_goal(t: &Iso3) -> IkGoal {
+    IkGoal {
+        position: Point3::from(t.translation.vector),
+        orientation: Orientation::Fixed(t.rotation),
+    }
+}
+
+/// The tool pose a fraction `s` of the way from `a` to `b` (position linear, rotation slerped).
+pub fn interpolate(a: &Iso3, b: &Iso3, s: f64) -> Iso3 {
+    if s >= 1.0 {
+        return *b;
+    }
+    let r: UnitQuaternion<f64> = a.rotation.slerp(&b.rotation, s);
+    let t = a.translation.vector.lerp(&b.translation.vector, s);
+    Iso3::from_parts(t.into(), r)
+}
+
+/// Metres of tool travel that one radian of tool turning counts as when spacing IK points.
+const TURN_REACH: f64 = 0.3;
+
+/// Number of IK points from tool pose `a` to `b` so that no step translates the tool more
+/// than `p.step` or turns it more than `p.step / TURN_REACH` rad.
+pub fn points(a: &Iso3, b: &Iso3, p: &CartesianParams) -> usize {
+    let d = (b.translation.vector - a.translation.vector).norm();
+    let turn = a.rotation.angle_to(&b.rotation) * TURN_REACH;
+    ((d.max(turn) / p.step).ceil() as usize).max(1)
+}
+
+/// Halvings of a step allowed where joints move faster than `max_joint_step` allows.
+const MAX_HALVINGS: u32 = 5;
+
+/// Follows the tool poses `pose(s)` for s from 0 to 1 in at least `n` steps from the joint
+/// vector `q0` (whose tool pose is `pose(0)`); returns the pairs (s, solution) found, halving a
+/// step where the joints move too fast and stopping at the first IK failure or a jump that
+/// halving cannot remove (so the last s may be below 1).
+pub fn follow(
+    ctx: &mut PropagateCtx,
+    q0: &[f64],
+    n: usize,
+    p: &CartesianParams,
+    mut pose: impl FnMut(f64) -> Iso3,
+) -> Vec<(f64, Vec<f64>)> {
+    let mut out: Vec<(f64, Vec<f64>)> = Vec::with_capacity(n);
+    let full = 1.0 / n as f64;
+    let (mut s, mut ds, mut halvings) = (0.0_f64, full, 0);
+    while s < 1.0 {
+        let next = if s + ds > 1.0 - 1e-12 { 1.0 } else { s + ds };
+        let seed = out.last().map_or(q0, |(_, q)| q.as_slice());
+        let q = ctx
+            .solve_ik(&pose_goal(&pose(next)), seed)
+            .filter(|q| max_joint_delta(seed, q) <= p.max_joint_step);
+        match q {
+            Some(q) => {
+                out.push((next, q));
+                s = next;
+                if halvings > 0 {
+                    halvings -= 1;
+                    ds *= 2.0;
+                }
+            }
+            None if halvings < MAX_HALVINGS => {
+                halvings += 1;
+                ds *= 0.5;
+            }
+            None => break,
+        }
+        ds = ds.min(full);
+    }
+    out
+}
+
+/// Largest absolute difference of two joint vectors.
+pub fn max_joint_delta(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}

@@ -1,0 +1,157 @@
+//! `Pickup` for arms: reach a pre-grasp pose by a nested `Transit`, approach the object on its
+//! support along the tool axis, close the grasp (its turn about the vertical free) and lift.
+
+use mopl_core::{
+    Config, Contact, ObjectPose, Primitive, PrimitiveKind, Problem, PropagateCtx, Propagation,
+    Segment, Vec3,
+};
+use nalgebra::Translation3;
+use serde::Deserialize;
+
+use crate::Transit;
+use crate::cartesian::{self, follow, pose_goal};
+use crate::grasp::{GraspParams, grasp_of, tool_for};
+
+/// Parameters of [`Pickup`].
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PickupParams {
+    /// The grasp.
+    pub grasp: GraspParams,
+}
+
+/// Grasps an object resting on a support and lifts it; `TransferRigid` carries it on.
+#[derive(Debug, Clone)]
+pub struct Pickup {
+    name: String,
+    p: PickupParams,
+    transit: Transit,
+}
+
+impl Pickup {
+    /// The primitive, registered as `name`; `transit` reaches the pre-grasp pose.
+    pub fn new(name: impl Into<String>, p: PickupParams, transit: Transit) -> Result<Self, String> {
+        p.grasp.check()?;
+        Ok(Pickup {
+            name: name.into(),
+            p,
+            transit,
+        })
+    }
+
+    /// Objects worth picking up towards `towards`: resting now, elsewhere there.
+    fn candidates<'c>(
+        &self,
+        from: &'c Config,
+        towards: &'c Config,
+        problem: &'c Problem,
+    ) -> impl Iterator<Item = usize> + 'c {
+        from.moved_objects(towards, problem.tolerance)
+    }
+}
+
+impl Primitive for Pickup {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn kind(&self) -> PrimitiveKind {
+        PrimitiveKind::Transfer
+    }
+
+    /// Useful when every object rests on a support and some object must move.
+    fn is_useful(&self, from: &Config, towards: &Config, problem: &Problem) -> bool {
+        from.objects.iter().all(|o| problem.support_of(o).is_some())
+            && self.candidates(from, towards, problem).next().is_some()
+    }
+
+    /// Picks up the object nearest to the tool among those that must move. When `towards`
+    /// holds that object, its grasp is used, so a carry can end exactly there.
+    fn propagate(&self, from: &Config, towards: &Config, ctx: &mut PropagateCtx) -> Propagation {
+        let problem = ctx.problem;
+        let robot = &*problem.robot;
+        let tool = robot.tool_pose(&from.robot).translation.vector;
+        let nearest = self
+            .candidates(from, towards, problem)
+            .map(|i| (i, (from.objects[i].position().coords - tool).norm_squared()))
+            .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+        let Some((i, _)) = nearest else {
+            return Propagation::default();
+        };
+        let g = &self.p.grasp;
+        let obj = from.objects[i];
+        let target = towards.objects[i];
+        let target_tool = robot.tool_pose(&towards.robot);
+        let goal = if problem.support_of(&target).is_none() && g.grasps(&target_tool, &target) {
+            pose_goal(&tool_for(&obj, &grasp_of(&target_tool, &target)))
+        } else {
+            g.goal(&obj)
+        };
+        let Some(q_grasp) = ctx.solve_ik(&goal, &from.robot) else {
+            return Propagation::default();
+        };
+        let t_grasp = robot.tool_pose(&q_grasp);
+        let t_pre = GraspParams::retreat(&t_grasp, g.approach);
+        let Some(q_pre) = ctx.solve_ik(&pose_goal(&t_pre), &q_grasp) else {
+            return Propagation::default();
+        };
+        let mut segments: Vec<Segment> = self.transit.line_to(from, &q_pre).into_iter().collect();
+        let at = |q: Vec<f64>, o: Option<ObjectPose>| {
+            let mut c = Config {
+                robot: q,
+                objects: from.objects.clone(),
+            };
+            if let Some(o) = o {
+                c.objects[i] = o;
+            }
+            c
+        };
+        let n = cartesian::points(&t_pre, &t_grasp, &g.cartesian);
+        let approach = follow(ctx, &q_pre, n, &g.cartesian, |s| {
+            cartesian::interpolate(&t_pre, &t_grasp, s)
+        });
+        let complete = approach.last().is_some_and(|(s, _)| *s >= 1.0);
+        let mut waypoints = vec![at(q_pre.clone(), None)];
+        waypoints.extend(approach.into_iter().map(|(_, q)| at(q, None)));
+        let q_at = waypoints.last().expect("not empty").robot.clone();
+        if waypoints.len() > 1 {
+            segments.push(Segment {
+                primitive: self.name.clone(),
+                kind: PrimitiveKind::Transit,
+                contact: Contact::Free,
+                waypoints,
+            });
+        }
+        if !complete {
+            return Propagation {
+                segments,
+                reached: false,
+            };
+        }
+        let t_at = robot.tool_pose(&q_at);
+        let lift = Translation3::from(Vec3::new(0.0, 0.0, g.lift));
+        let t_up = lift * t_at;
+        let n = cartesian::points(&t_at, &t_up, &g.cartesian);
+        let lifted = follow(ctx, &q_at, n, &g.cartesian, |s| {
+            cartesian::interpolate(&t_at, &t_up, s)
+        });
+        // The object rises with the tool; IK meets each tool pose to within its tolerance.
+        let mut waypoints = vec![at(q_at, Some(obj))];
+        for (s, q) in lifted {
+            let up = ObjectPose::new(obj.x, obj.y, obj.z + s * g.lift, obj.yaw);
+            waypoints.push(at(q, Some(up)));
+        }
+        if waypoints.len() > 1 {
+            segments.push(Segment {
+                primitive: self.name.clone(),
+                kind: PrimitiveKind::Transfer,
+                contact: Contact::Hold { object: i },
+                waypoints,
+            });
+        }
+        Propagation {
+            segments,
+            reached: false,
+        }
+    }
+}

@@ -1,0 +1,178 @@
+//! `TransferRigid` for arms: the held object moves rigidly with the tool, carried upright along a
+//! straight line to its target; on a support it is lowered, released and the tool retreats, in
+//! free space it stays in the hand.
+
+use mopl_core::{
+    Config, Contact, Iso3, ObjectPose, Primitive, PrimitiveKind, Problem, PropagateCtx,
+    Propagation, Segment,
+};
+use serde::Deserialize;
+
+use crate::cartesian::{self, follow, max_joint_delta};
+use crate::grasp::{GraspParams, grasp_of, held_object, tool_for};
+
+/// Parameters of [`TransferRigid`].
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TransferRigidParams {
+    /// The grasp (its lift and approach distances are used when placing).
+    pub grasp: GraspParams,
+}
+
+/// Carries the held object and places it.
+#[derive(Debug, Clone)]
+pub struct TransferRigid {
+    name: String,
+    p: TransferRigidParams,
+}
+
+impl TransferRigid {
+    /// The primitive, registered as `name`.
+    pub fn new(name: impl Into<String>, p: TransferRigidParams) -> Result<Self, String> {
+        p.grasp.check()?;
+        Ok(TransferRigid {
+            name: name.into(),
+            p,
+        })
+    }
+}
+
+/// One straight carry: the object from `a` to `b` with the grasp fixed; the (s, q) reached.
+fn carry(
+    ctx: &mut PropagateCtx,
+    q0: &[f64],
+    a: &ObjectPose,
+    b: &ObjectPose,
+    grasp: &Iso3,
+    p: &GraspParams,
+) -> Vec<(ObjectPose, Vec<f64>)> {
+    let (ta, tb) = (tool_for(a, grasp), tool_for(b, grasp));
+    let n = cartesian::points(&ta, &tb, &p.cartesian);
+    follow(ctx, q0, n, &p.cartesian, |s| tool_for(&a.lerp(b, s), grasp))
+        .into_iter()
+        .map(|(s, q)| (a.lerp(b, s), q))
+        .collect()
+}
+
+impl Primitive for TransferRigid {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn kind(&self) -> PrimitiveKind {
+        PrimitiveKind::Transfer
+    }
+
+    /// Useful when an object is held and must move.
+    fn is_useful(&self, from: &Config, towards: &Config, problem: &Problem) -> bool {
+        held_object(from, problem)
+            .is_some_and(|i| !from.objects[i].approx_eq(&towards.objects[i], problem.tolerance))
+    }
+
+    fn propagate(&self, from: &Config, towards: &Config, ctx: &mut PropagateCtx) -> Propagation {
+        let problem = ctx.problem;
+        let robot = &*problem.robot;
+        let Some(i) = held_object(from, problem) else {
+            return Propagation::default();
+        };
+        let g = &self.p.grasp;
+        let (obj, target) = (from.objects[i], towards.objects[i]);
+        let grasp = grasp_of(&robot.tool_pose(&from.robot), &obj);
+        let on_support = problem.support_of(&target).is_some();
+        let config = |q: Vec<f64>, o: ObjectPose| {
+            let mut c = Config {
+                robot: q,
+                objects: from.objects.clone(),
+            };
+            c.objects[i] = o;
+            c
+        };
+        let mut held = vec![from.clone()];
+        let push = |path: Vec<(ObjectPose, Vec<f64>)>, held: &mut Vec<Config>| {
+            held.extend(path.into_iter().map(|(o, q)| config(q, o)));
+        };
+        let done =
+            |held: &[Config], o: &ObjectPose| held.last().is_some_and(|c| c.objects[i] == *o);
+        let hold_segment = |waypoints: Vec<Config>| Segment {
+            primitive: self.name.clone(),
+            kind: PrimitiveKind::Transfer,
+            contact: Contact::Hold { object: i },
+            waypoints,
+        };
+        if !on_support {
+            let path = carry(ctx, &from.robot, &obj, &target, &grasp, g);
+            push(path, &mut held);
+            let mut reached = false;
+            if done(&held, &target) {
+                // End exactly in `towards` when it holds the object the same way nearby.
+                let last = held.last().expect("not empty");
+                let t_goal = tool_for(&target, &grasp);
+                let there = robot.tool_pose(&towards.robot);
+                let same = (there.translation.vector - t_goal.translation.vector).norm() <= 1e-5
+                    && there.rotation.angle_to(&t_goal.rotation) <= 1e-5;
+                if same
+                    && max_joint_delta(&last.robot, &towards.robot) <= g.cartesian.max_joint_step
+                {
+                    let end = config(towards.robot.clone(), target);
+                    held.push(end);
+                    reached = held.last().is_some_and(|c| c.approx_eq(towards, 0.0));
+                }
+            }
+            let segments = if held.len() > 1 {
+                vec![hold_segment(held)]
+            } else {
+                vec![]
+            };
+            return Propagation { segments, reached };
+        }
+        let above = ObjectPose::new(target.x, target.y, target.z + g.lift, target.yaw);
+        let path = carry(ctx, &from.robot, &obj, &above, &grasp, g);
+        push(path, &mut held);
+        if done(&held, &above) {
+            let q = held.last().expect("not empty").robot.clone();
+            let path = carry(ctx, &q, &above, &target, &grasp, g);
+            push(path, &mut held);
+        }
+        let mut segments = Vec::new();
+        let placed = done(&held, &target);
+        let last = held.last().expect("not empty").clone();
+        if held.len() > 1 {
+            segments.push(hold_segment(held));
+        }
+        if placed {
+            // Released: the tool backs off along its axis, the object left on the support.
+            let t0 = robot.tool_pose(&last.robot);
+            let t1 = GraspParams::retreat(&t0, g.approach);
+            let n = cartesian::points(&t0, &t1, &g.cartesian);
+            let back = follow(ctx, &last.robot, n, &g.cartesian, |s| {
+                cartesian::interpolate(&t0, &t1, s)
+            });
+            if !back.is_empty() {
+                let mut waypoints = vec![last.clone()];
+                waypoints.extend(back.into_iter().map(|(_, q)| config(q, target)));
+                segments.push(Segment {
+                    primitive: self.name.clone(),
+                    kind: PrimitiveKind::Transit,
+                    contact: Contact::Free,
+                    waypoints,
+                });
+            }
+        }
+        let reached = segments
+            .last()
+            .is_some_and(|s: &Segment| s.end().approx_eq(towards, 0.0));
+        Propagation { segments, reached }
+    }
+
+    /// A grasp of `object` at `pose` by IK from `seed`, the grasp's turn about the vertical
+    /// free.
+    fn hold_config(
+        &self,
+        _object: usize,
+        pose: &ObjectPose,
+        seed: &[f64],
+        ctx: &mut PropagateCtx,
+    ) -> Option<Vec<f64>> {
+        ctx.solve_ik(&self.p.grasp.goal(pose), seed)
+    }
+}
