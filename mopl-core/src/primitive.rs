@@ -55,9 +55,22 @@ impl<'a> PropagateCtx<'a> {
 
     /// Solves IK with the robot's solver, timing it; `None` when the robot has none or it fails.
     pub fn solve_ik(&mut self, goal: &IkGoal, seed: &[f64]) -> Option<Vec<f64>> {
+        self.timed_ik(|ik, rng| ik.solve(goal, seed, rng))
+    }
+
+    /// As [`solve_ik`](Self::solve_ik), searching only near `seed` (no random restarts): for
+    /// following a path in small steps, where a far solution would be a jump anyway.
+    pub fn solve_ik_near(&mut self, goal: &IkGoal, seed: &[f64]) -> Option<Vec<f64>> {
+        self.timed_ik(|ik, rng| ik.solve_near(goal, seed, rng))
+    }
+
+    fn timed_ik(
+        &mut self,
+        f: impl FnOnce(&dyn crate::robot::InverseKinematics, &mut Rng) -> Option<Vec<f64>>,
+    ) -> Option<Vec<f64>> {
         let ik = self.problem.robot.ik()?;
         let t = Instant::now();
-        let q = ik.solve(goal, seed, self.rng);
+        let q = f(ik, self.rng);
         self.ik_seconds += t.elapsed().as_secs_f64();
         self.ik_calls += 1;
         q

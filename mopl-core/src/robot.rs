@@ -68,6 +68,11 @@ pub trait InverseKinematics: Send + Sync {
     /// A joint vector inside the limits that puts the tool at `goal`, starting the search from
     /// `seed`; `None` when none was found.
     fn solve(&self, goal: &IkGoal, seed: &[f64], rng: &mut Rng) -> Option<Vec<f64>>;
+    /// As `solve`, but only from `seed` (no random restarts): a solution near the seed, for
+    /// following a path in small steps. Solvers without restarts keep the default.
+    fn solve_near(&self, goal: &IkGoal, seed: &[f64], rng: &mut Rng) -> Option<Vec<f64>> {
+        self.solve(goal, seed, rng)
+    }
 }
 
 /// A robot: kinematics and collision geometry. Object safe; optional powers default to `None`.

@@ -89,7 +89,7 @@ pub fn follow(
         let next = if s + ds > 1.0 - 1e-12 { 1.0 } else { s + ds };
         let seed = out.last().map_or(q0, |(_, q)| q.as_slice());
         let q = ctx
-            .solve_ik(&pose_goal(&pose(next)), seed)
+            .solve_ik_near(&pose_goal(&pose(next)), seed)
             .filter(|q| max_joint_delta(seed, q) <= p.max_joint_step);
         match q {
             Some(q) => {

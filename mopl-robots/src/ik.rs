@@ -121,6 +121,16 @@ impl DlsIk {
         DlsIk { params }
     }
 
+    /// The same solver without random restarts: it searches from the seed only.
+    pub fn near(&self) -> DlsIk {
+        DlsIk {
+            params: DlsParams {
+                restarts: 0,
+                ..self.params
+            },
+        }
+    }
+
     /// A joint vector inside `k`'s limits that puts the tool at `goal`, starting from `seed`
     /// (ignored when its length is wrong or it is not finite), then from up to
     /// `params.restarts` configurations drawn from `rng`; `None` when no attempt converged.
@@ -378,6 +388,10 @@ pub struct ChainIk<K> {
 impl<K: Kinematics + Send + Sync> InverseKinematics for ChainIk<K> {
     fn solve(&self, goal: &IkGoal, seed: &[f64], rng: &mut Rng) -> Option<Vec<f64>> {
         self.ik.solve(&self.kinematics, goal, seed, rng)
+    }
+
+    fn solve_near(&self, goal: &IkGoal, seed: &[f64], rng: &mut Rng) -> Option<Vec<f64>> {
+        self.ik.near().solve(&self.kinematics, goal, seed, rng)
     }
 }
 

@@ -759,6 +759,10 @@ impl InverseKinematics for SerialChain {
     fn solve(&self, goal: &IkGoal, seed: &[f64], rng: &mut Rng) -> Option<Vec<f64>> {
         self.ik.solve(self, goal, seed, rng)
     }
+
+    fn solve_near(&self, goal: &IkGoal, seed: &[f64], rng: &mut Rng) -> Option<Vec<f64>> {
+        self.ik.near().solve(self, goal, seed, rng)
+    }
 }
 
 #[cfg(test)]

@@ -12,6 +12,10 @@ const BUNDLED: &[(&str, &str)] = &[
         include_str!("../scenarios/mobile_blocked_3.ron"),
     ),
     ("kuka_table", include_str!("../scenarios/kuka_table.ron")),
+    (
+        "kuka_cabinet",
+        include_str!("../scenarios/kuka_cabinet.ron"),
+    ),
 ];
 
 /// The names of the bundled scenarios.

@@ -356,7 +356,10 @@ mod tests {
     fn defaults_are_registered() {
         let r = Registry::with_defaults();
         assert_eq!(r.names(PluginKind::Robot), ["planar_base", "serial_chain"]);
-        assert_eq!(r.names(PluginKind::Primitive), ["push", "transit"]);
+        assert_eq!(
+            r.names(PluginKind::Primitive),
+            ["pickup", "push", "transfer_rigid", "transit"]
+        );
         assert_eq!(r.names(PluginKind::Sampler), ["mopl"]);
         assert_eq!(r.names(PluginKind::Metric), ["summed"]);
         assert_eq!(r.names(PluginKind::Planner), ["mopl"]);
@@ -369,7 +372,7 @@ mod tests {
         let e = r.primitive("pushh").err().unwrap();
         assert_eq!(
             e.to_string(),
-            "unknown primitive kind `pushh`, expected `push` or `transit` (did you mean `push`?)"
+            "unknown primitive kind `pushh`, expected `pickup`, `push`, `transfer_rigid` or `transit` (did you mean `push`?)"
         );
     }
 

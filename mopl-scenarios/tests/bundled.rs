@@ -10,8 +10,30 @@ use mopl_scenarios::{Registry, bundled, load, load_path};
 fn every_bundled_scenario_loads_and_builds() {
     let registry = Registry::with_defaults();
     let names: Vec<_> = bundled::names().collect();
-    assert_eq!(names, ["mobile_blocked", "mobile_blocked_3"]);
+    assert_eq!(
+        names,
+        [
+            "mobile_blocked",
+            "mobile_blocked_3",
+            "kuka_table",
+            "kuka_cabinet"
+        ]
+    );
     for name in names {
+        let s = load(name).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(
+            s.name(),
+            name,
+            "the file's name field matches its bundled name"
+        );
+        s.build(&registry).unwrap_or_else(|e| panic!("{name}: {e}"));
+    }
+}
+
+#[test]
+fn mobile_scenarios_say_what_scenarios_md_says() {
+    let registry = Registry::with_defaults();
+    for name in ["mobile_blocked", "mobile_blocked_3"] {
         let s = load(name).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(
             s.name(),
@@ -34,6 +56,39 @@ fn every_bundled_scenario_loads_and_builds() {
         assert_eq!(b.sampler.name(), "mopl");
         assert_eq!(b.metric.name(), "summed");
         assert_eq!(b.planner.name(), "mopl");
+    }
+}
+
+/// KUKA TABLE and KUKA CABINET as SCENARIOS.md gives them: the 7-DoF arm at all zeros, three
+/// cylinders on the front table, goals on the side table (inside the cabinet for the latter).
+#[test]
+fn kuka_scenarios_say_what_scenarios_md_says() {
+    let registry = Registry::with_defaults();
+    for (name, goal_y, timeout) in [("kuka_table", -0.5, 60), ("kuka_cabinet", -0.68, 180)] {
+        let b = load(name).unwrap().build(&registry).unwrap();
+        let p = &b.problem;
+        assert_eq!(b.timeout, Duration::from_secs(timeout));
+        assert_eq!(p.robot.dof(), 7);
+        assert_eq!(p.start.robot, [0.0; 7]);
+        assert_eq!(p.goal.robot, [CoordGoal::Fixed(0.0); 7]);
+        assert!((p.resolution - 2f64.to_radians()).abs() < 1e-6);
+        let starts: Vec<(f64, f64)> = p.start.objects.iter().map(|o| (o.x, o.y)).collect();
+        assert_eq!(starts, [(0.6, 0.12), (0.61, 0.0), (0.45, -0.1)]);
+        for (g, x) in p.goal.objects.iter().zip([0.18, 0.03, 0.33]) {
+            assert_eq!(*g, ObjectGoal::at(x, goal_y, 0.481));
+        }
+        for prim in [
+            "transit",
+            "pickup",
+            "transfer_rigid",
+            "push_frontal",
+            "push_interior",
+            "push_exterior",
+        ] {
+            assert!(p.primitive(prim).is_some(), "{name} has {prim}");
+        }
+        assert!(p.sampling_box.is_some());
+        assert_eq!(p.supports.len(), 2);
     }
 }
 

@@ -62,8 +62,8 @@ fn unknown_primitive_kind_names_the_place_and_suggests() {
     let tmp = TempDir::new("kind");
     let (p, line, col) = tmp.scenario("kind.ron", "\"push\", params", "\"pushh\", params");
     let expected = format!(
-        "{p}:{line}:{col}: primitives[1].kind: unknown primitive kind `pushh`, expected `push` \
-         or `transit` (did you mean `push`?)"
+        "{p}:{line}:{col}: primitives[1].kind: unknown primitive kind `pushh`, expected \
+         `pickup`, `push`, `transfer_rigid` or `transit` (did you mean `push`?)"
     );
     assert_bad_input(&mopl(&["plan", &p]), &expected);
     // bench and validate load the scenario the same way, before doing anything else.
@@ -111,7 +111,7 @@ fn missing_scenario_file_lists_the_bundled_ones() {
         &mopl(&["plan", p]),
         &format!(
             "`{p}` is neither a bundled scenario nor an existing file; bundled scenarios: \
-             `mobile_blocked` or `mobile_blocked_3`"
+             `mobile_blocked`, `mobile_blocked_3`, `kuka_table` or `kuka_cabinet`"
         ),
     );
 }

@@ -124,8 +124,8 @@ fn unknown_plugin_kind_lists_known_ones() {
     assert_eq!(
         e.to_string(),
         format!(
-            "{}: primitives[1].kind: unknown primitive kind `pushh`, expected `push` or \
-             `transit` (did you mean `push`?)",
+            "{}: primitives[1].kind: unknown primitive kind `pushh`, expected `pickup`, \
+             `push`, `transfer_rigid` or `transit` (did you mean `push`?)",
             pos(&text, "\"pushh\"")
         )
     );
@@ -318,7 +318,7 @@ fn missing_file_lists_bundled_scenarios() {
     assert_eq!(
         e.to_string(),
         "`no/such/scenario.ron` is neither a bundled scenario nor an existing file; bundled \
-         scenarios: `mobile_blocked` or `mobile_blocked_3`"
+         scenarios: `mobile_blocked`, `mobile_blocked_3`, `kuka_table` or `kuka_cabinet`"
     );
     assert!(e.location().is_none());
 }
