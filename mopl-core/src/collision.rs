@@ -170,6 +170,9 @@ struct Part {
     /// Centre of the bounding sphere in the body frame.
     centre: Point3,
     radius: f64,
+    /// Half extents of a box, whose distance to a point is cheap and much tighter than its
+    /// bounding sphere (a table top's sphere covers half the workspace).
+    half: Option<crate::Vec3>,
 }
 
 impl Part {
@@ -181,15 +184,48 @@ impl Part {
             local,
             fix,
             radius: shape.bounding_radius(),
+            half: match shape {
+                Shape::Cuboid { half_extents: h } => Some(crate::Vec3::new(h[0], h[1], h[2])),
+                _ => None,
+            },
         })
     }
 }
 
-/// Do two parts, each at its body's world pose, intersect? The bounding spheres are tested
-/// before any pose is converted for parry.
+/// A lower bound of the distance between two parts, each at its body's world pose: from their
+/// bounding spheres, and from a box's exact distance to the other's bounding sphere.
+#[inline]
+fn parts_gap(a: &Part, a_body: &Iso3, b: &Part, b_body: &Iso3) -> f64 {
+    let (ca, cb) = (a_body * a.centre, b_body * b.centre);
+    let mut gap = (ca - cb).norm() - a.radius - b.radius;
+    if let Some(h) = &b.half {
+        gap = gap.max(box_distance(&(b_body * b.local), h, &ca) - a.radius);
+    }
+    if let Some(h) = &a.half {
+        gap = gap.max(box_distance(&(a_body * a.local), h, &cb) - b.radius);
+    }
+    gap
+}
+
+/// Distance from point `p` to the box of half extents `h` at `pose` (0 inside).
+#[inline]
+fn box_distance(pose: &Iso3, h: &crate::Vec3, p: &Point3) -> f64 {
+    let l = pose.inverse_transform_point(p);
+    crate::Vec3::new(
+        (l.x.abs() - h.x).max(0.0),
+        (l.y.abs() - h.y).max(0.0),
+        (l.z.abs() - h.z).max(0.0),
+    )
+    .norm()
+}
+
+/// Do two parts, each at its body's world pose, intersect? Cheap bounds are tested before any
+/// pose is converted for parry.
 fn parts_hit(a: &Part, a_body: &Iso3, b: &Part, b_body: &Iso3) -> bool {
     let r = a.radius + b.radius;
-    if (a_body * a.centre - b_body * b.centre).norm_squared() > r * r {
+    if (a_body * a.centre - b_body * b.centre).norm_squared() > r * r
+        || parts_gap(a, a_body, b, b_body) > 0.0
+    {
         return false;
     }
     let pa = to_pose(&(a_body * a.local)) * a.fix;
@@ -479,8 +515,7 @@ impl CollisionWorld {
         self.each_pair(link_poses, objects, scope, |a, pa, b, pb| {
             for x in &a.1.parts {
                 for y in &b.1.parts {
-                    let gap = (pa * x.centre - pb * y.centre).norm() - x.radius - y.radius;
-                    if gap < best {
+                    if parts_gap(x, &pa, y, &pb) < best {
                         best = best.min(parts_distance(x, &pa, y, &pb));
                         if best <= 0.0 {
                             return ControlFlow::Break(());

@@ -26,9 +26,6 @@ pub struct Scope {
 
 /// Bisections allowed inside one resolution step before a tight passage counts as blocked.
 const MAX_DEPTH: u32 = 10;
-/// A measured clearance is capped at this many step displacements: enough to carry several
-/// steps without measuring, cheap enough not to measure far-away pairs exactly.
-const LOOK_AHEAD: f64 = 8.0;
 
 impl<'a> Checker<'a> {
     /// A checker for `problem`.
@@ -95,21 +92,14 @@ impl<'a> Checker<'a> {
 
     /// Is the straight motion from `a` (clearance `ca`) to `b` free? A lower bound of `b`'s
     /// clearance if so. When `ca` alone exceeds how far any body can travel, the motion is free
-    /// without measuring `b`; otherwise `b` is measured, its clearance capped at `ahead` times
-    /// the displacement, so that a large clearance can carry the next steps too.
-    pub fn step(
-        &mut self,
-        a: &Config,
-        ca: f64,
-        b: &Config,
-        scope: &Scope,
-        ahead: f64,
-    ) -> Option<f64> {
+    /// without measuring `b`.
+    pub fn step(&mut self, a: &Config, ca: f64, b: &Config, scope: &Scope) -> Option<f64> {
         let l = self.displacement(a, b, scope);
         if ca > l {
             return Some(ca - l);
         }
-        let cb = self.clearance(b, scope, (ahead.max(1.0) * l).max(f64::MIN_POSITIVE));
+        // Capped at the displacement: measuring far pairs exactly costs more than it saves.
+        let cb = self.clearance(b, scope, l.max(f64::MIN_POSITIVE));
         (cb > 0.0 && self.interval(a, ca, b, cb, scope, l, MAX_DEPTH)).then_some(cb)
     }
 
@@ -152,7 +142,7 @@ impl<'a> Checker<'a> {
         let mut c = a.clone();
         for k in 1..=n {
             a.lerp_into(b, k as f64 / n as f64, &mut c);
-            match self.step(&prev, ca, &c, scope, LOOK_AHEAD) {
+            match self.step(&prev, ca, &c, scope) {
                 Some(cc) => ca = cc,
                 None => return false,
             }
@@ -245,7 +235,7 @@ impl<'a> Extender<'a> {
             let mut c = from.clone();
             for k in 1..=n {
                 from.lerp_into(to, k as f64 / n as f64, &mut c);
-                match self.checker.step(&prev, clear, &c, scope, LOOK_AHEAD) {
+                match self.checker.step(&prev, clear, &c, scope) {
                     Some(cc) => clear = cc,
                     None => {
                         if prev != tree.configs[last] {

@@ -93,12 +93,10 @@ pub fn follow(
             .filter(|q| max_joint_delta(seed, q) <= p.max_joint_step);
         match q {
             Some(q) => {
+                // A halved step stays halved: growing it again would fail and halve at every
+                // other point where the joints move fast.
                 out.push((next, q));
                 s = next;
-                if halvings > 0 {
-                    halvings -= 1;
-                    ds *= 2.0;
-                }
             }
             None if halvings < MAX_HALVINGS => {
                 halvings += 1;
@@ -106,7 +104,6 @@ pub fn follow(
             }
             None => break,
         }
-        ds = ds.min(full);
     }
     out
 }
