@@ -192,19 +192,27 @@ impl Part {
     }
 }
 
-/// A lower bound of the distance between two parts, each at its body's world pose: from their
-/// bounding spheres, and from a box's exact distance to the other's bounding sphere.
+/// A lower bound of the distance between two parts, each at its body's world pose, or `None`
+/// when the bound is already at least `limit`: their bounding spheres first, then, for a box,
+/// its exact distance to the other's bounding sphere (a table top's sphere covers half the
+/// workspace, its box does not).
 #[inline]
-fn parts_gap(a: &Part, a_body: &Iso3, b: &Part, b_body: &Iso3) -> f64 {
+fn parts_gap(a: &Part, a_body: &Iso3, b: &Part, b_body: &Iso3, limit: f64) -> Option<f64> {
     let (ca, cb) = (a_body * a.centre, b_body * b.centre);
-    let mut gap = (ca - cb).norm() - a.radius - b.radius;
+    let r = a.radius + b.radius;
+    let d2 = (ca - cb).norm_squared();
+    // Spheres farther apart than `limit`: no square root needed.
+    if limit.is_finite() && d2 > (r + limit.max(0.0)).powi(2) {
+        return None;
+    }
+    let mut gap = d2.sqrt() - r;
     if let Some(h) = &b.half {
         gap = gap.max(box_distance(&(b_body * b.local), h, &ca) - a.radius);
     }
     if let Some(h) = &a.half {
         gap = gap.max(box_distance(&(a_body * a.local), h, &cb) - b.radius);
     }
-    gap
+    (gap < limit).then_some(gap)
 }
 
 /// Distance from point `p` to the box of half extents `h` at `pose` (0 inside).
@@ -222,10 +230,8 @@ fn box_distance(pose: &Iso3, h: &crate::Vec3, p: &Point3) -> f64 {
 /// Do two parts, each at its body's world pose, intersect? Cheap bounds are tested before any
 /// pose is converted for parry.
 fn parts_hit(a: &Part, a_body: &Iso3, b: &Part, b_body: &Iso3) -> bool {
-    let r = a.radius + b.radius;
-    if (a_body * a.centre - b_body * b.centre).norm_squared() > r * r
-        || parts_gap(a, a_body, b, b_body) > 0.0
-    {
+    // Touching counts as contact, so only a positive lower bound rules it out.
+    if parts_gap(a, a_body, b, b_body, f64::MIN_POSITIVE).is_none() {
         return false;
     }
     let pa = to_pose(&(a_body * a.local)) * a.fix;
@@ -515,7 +521,7 @@ impl CollisionWorld {
         self.each_pair(link_poses, objects, scope, |a, pa, b, pb| {
             for x in &a.1.parts {
                 for y in &b.1.parts {
-                    if parts_gap(x, &pa, y, &pb) < best {
+                    if parts_gap(x, &pa, y, &pb, best).is_some() {
                         best = best.min(parts_distance(x, &pa, y, &pb));
                         if best <= 0.0 {
                             return ControlFlow::Break(());

@@ -24,6 +24,8 @@ pub struct Scope {
     moving: Vec<usize>,
 }
 
+/// Most discrete probes of a line before its continuous check (a power of two).
+const PROBES: usize = 16;
 /// Bisections allowed inside one resolution step before a tight passage counts as blocked.
 const MAX_DEPTH: u32 = 10;
 
@@ -63,6 +65,14 @@ impl<'a> Checker<'a> {
         self.problem
             .world
             .clearance(&self.links, &c.objects, Self::check_scope(scope), cap)
+    }
+
+    /// Is `c` free under `scope` (a discrete test, cheaper than a clearance)?
+    fn free_in(&mut self, c: &Config, scope: &Scope) -> bool {
+        self.problem.robot.link_poses(&c.robot, &mut self.links);
+        self.problem
+            .world
+            .is_free(&self.links, &c.objects, Self::check_scope(scope))
     }
 
     /// Is `c` free with every body tested against every other?
@@ -133,13 +143,25 @@ impl<'a> Checker<'a> {
     /// Is the straight motion from `a` to `b` free under `scope` (end points included)?
     pub fn line_free(&mut self, a: &Config, b: &Config, scope: &Scope) -> bool {
         let n = steps(a, b, self.problem.resolution);
+        // Most lines that collide do so well inside: a few discrete checks, coarse to fine
+        // (1/2, 1/4, 3/4, …), reject them before the continuous pass measures clearances.
+        let mut c = a.clone();
+        let mut denom = 2;
+        while denom <= n.min(PROBES) {
+            for k in (1..denom).step_by(2) {
+                a.lerp_into(b, k as f64 / denom as f64, &mut c);
+                if !self.free_in(&c, scope) {
+                    return false;
+                }
+            }
+            denom *= 2;
+        }
         let cap = 2.0 * self.displacement(a, b, scope) / n as f64;
         let mut ca = self.clearance(a, scope, cap);
         if ca <= 0.0 {
             return false;
         }
         let mut prev = a.clone();
-        let mut c = a.clone();
         for k in 1..=n {
             a.lerp_into(b, k as f64 / n as f64, &mut c);
             match self.step(&prev, ca, &c, scope) {
