@@ -197,8 +197,16 @@ impl Part {
 /// its exact distance to the other's bounding sphere (a table top's sphere covers half the
 /// workspace, its box does not).
 #[inline]
-fn parts_gap(a: &Part, a_body: &Iso3, b: &Part, b_body: &Iso3, limit: f64) -> Option<f64> {
-    let (ca, cb) = (a_body * a.centre, b_body * b.centre);
+#[allow(clippy::too_many_arguments)]
+fn parts_gap(
+    a: &Part,
+    ca: &Point3,
+    a_body: &Iso3,
+    b: &Part,
+    cb: &Point3,
+    b_body: &Iso3,
+    limit: f64,
+) -> Option<f64> {
     let r = a.radius + b.radius;
     let d2 = (ca - cb).norm_squared();
     // Spheres farther apart than `limit`: no square root needed.
@@ -207,12 +215,36 @@ fn parts_gap(a: &Part, a_body: &Iso3, b: &Part, b_body: &Iso3, limit: f64) -> Op
     }
     let mut gap = d2.sqrt() - r;
     if let Some(h) = &b.half {
-        gap = gap.max(box_distance(&(b_body * b.local), h, &ca) - a.radius);
+        gap = gap.max(box_distance(&(b_body * b.local), h, ca) - a.radius);
     }
     if let Some(h) = &a.half {
-        gap = gap.max(box_distance(&(a_body * a.local), h, &cb) - b.radius);
+        gap = gap.max(box_distance(&(a_body * a.local), h, cb) - b.radius);
     }
     (gap < limit).then_some(gap)
+}
+
+/// Calls `f` with each pair of parts of two placed bodies and the parts' world centres (the
+/// body's own centre for a one-part body, whose sphere is its part's).
+#[inline]
+fn each_part_pair(
+    a: &Placed,
+    b: &Placed,
+    mut f: impl FnMut(&Part, &Point3, &Part, &Point3) -> ControlFlow<()>,
+) -> ControlFlow<()> {
+    let centre = |p: &Placed, part: &Part| {
+        if p.body.parts.len() == 1 {
+            p.centre
+        } else {
+            p.pose * part.centre
+        }
+    };
+    for x in &a.body.parts {
+        let cx = centre(a, x);
+        for y in &b.body.parts {
+            f(x, &cx, y, &centre(b, y))?;
+        }
+    }
+    ControlFlow::Continue(())
 }
 
 /// Distance from point `p` to the box of half extents `h` at `pose` (0 inside).
@@ -227,11 +259,11 @@ fn box_distance(pose: &Iso3, h: &crate::Vec3, p: &Point3) -> f64 {
     .norm()
 }
 
-/// Do two parts, each at its body's world pose, intersect? Cheap bounds are tested before any
-/// pose is converted for parry.
-fn parts_hit(a: &Part, a_body: &Iso3, b: &Part, b_body: &Iso3) -> bool {
+/// Do two parts, each at its body's world pose (world centres `ca`, `cb`), intersect? Cheap
+/// bounds are tested before any pose is converted for parry.
+fn parts_hit(a: &Part, ca: &Point3, a_body: &Iso3, b: &Part, cb: &Point3, b_body: &Iso3) -> bool {
     // Touching counts as contact, so only a positive lower bound rules it out.
-    if parts_gap(a, a_body, b, b_body, f64::MIN_POSITIVE).is_none() {
+    if parts_gap(a, ca, a_body, b, cb, b_body, f64::MIN_POSITIVE).is_none() {
         return false;
     }
     let pa = to_pose(&(a_body * a.local)) * a.fix;
@@ -248,10 +280,23 @@ fn parts_distance(a: &Part, a_body: &Iso3, b: &Part, b_body: &Iso3) -> f64 {
     query::distance(&pa, &*a.shape, &pb, &*b.shape).map_or(0.0, |d| d.distance)
 }
 
-fn bodies_hit(a: &Body, a_pose: &Iso3, b: &Body, b_pose: &Iso3) -> bool {
-    a.parts
-        .iter()
-        .any(|pa| b.parts.iter().any(|pb| parts_hit(pa, a_pose, pb, b_pose)))
+fn bodies_hit(a: &Placed, b: &Placed) -> bool {
+    each_part_pair(a, b, |x, cx, y, cy| {
+        if parts_hit(x, cx, &a.pose, y, cy, &b.pose) {
+            ControlFlow::Break(())
+        } else {
+            ControlFlow::Continue(())
+        }
+    })
+    .is_break()
+}
+
+/// A body at its world pose, with the world centre of its bounding sphere.
+struct Placed<'w> {
+    id: BodyId,
+    body: &'w Body,
+    pose: Iso3,
+    centre: Point3,
 }
 
 /// Identifies a body in the world.
@@ -294,11 +339,37 @@ impl CheckScope<'_> {
 struct Body {
     name: String,
     parts: Vec<Part>,
+    /// Bounding sphere of all parts, in the body frame.
+    centre: Point3,
+    radius: f64,
+}
+
+impl Body {
+    fn new(name: String, parts: Vec<Part>) -> Body {
+        let centre = match parts.as_slice() {
+            [only] => only.centre,
+            [] => Point3::origin(),
+            many => Point3::from(
+                many.iter().map(|p| p.centre.coords).sum::<crate::Vec3>() / many.len() as f64,
+            ),
+        };
+        let radius = parts
+            .iter()
+            .map(|p| (p.centre - centre).norm() + p.radius)
+            .fold(0.0, f64::max);
+        Body {
+            name,
+            parts,
+            centre,
+            radius,
+        }
+    }
 }
 
 /// The collision world of one problem.
 pub struct CollisionWorld {
-    obstacles: Vec<(Body, Iso3)>,
+    /// Fixed obstacles: body, world pose, world centre of its bounding sphere.
+    obstacles: Vec<(Body, Iso3, Point3)>,
     /// The obstacles' shapes as given, for drawing and reports (parallel to `obstacles`).
     obstacle_shapes: Vec<Shape>,
     objects: Vec<Body>,
@@ -330,36 +401,25 @@ impl CollisionWorld {
         let obstacles = obstacles
             .iter()
             .map(|(n, p, s)| {
-                Ok((
-                    Body {
-                        name: n.clone(),
-                        parts: vec![Part::new(Iso3::identity(), s)?],
-                    },
-                    *p,
-                ))
+                let body = Body::new(n.clone(), vec![Part::new(Iso3::identity(), s)?]);
+                let centre = p * body.centre;
+                Ok((body, *p, centre))
             })
             .collect::<Result<_, CoreError>>()?;
         let objects = objects
             .iter()
-            .map(|(n, s)| {
-                Ok(Body {
-                    name: n.clone(),
-                    parts: vec![Part::new(Iso3::identity(), s)?],
-                })
-            })
+            .map(|(n, s)| Ok(Body::new(n.clone(), vec![Part::new(Iso3::identity(), s)?])))
             .collect::<Result<_, CoreError>>()?;
         let links = robot
             .links()
             .iter()
             .map(|l| {
-                Ok(Body {
-                    name: l.name.clone(),
-                    parts: l
-                        .shapes
-                        .iter()
-                        .map(|(p, s)| Part::new(*p, s))
-                        .collect::<Result<_, CoreError>>()?,
-                })
+                let parts = l
+                    .shapes
+                    .iter()
+                    .map(|(p, s)| Part::new(*p, s))
+                    .collect::<Result<_, CoreError>>()?;
+                Ok(Body::new(l.name.clone(), parts))
             })
             .collect::<Result<_, CoreError>>()?;
         Ok(CollisionWorld {
@@ -392,7 +452,7 @@ impl CollisionWorld {
         self.obstacles
             .iter()
             .zip(&self.obstacle_shapes)
-            .map(|((b, p), s)| (b.name.as_str(), p, s))
+            .map(|((b, p, _), s)| (b.name.as_str(), p, s))
     }
 
     /// The first pair of bodies in contact, or `None` when the configuration is free. Counts one
@@ -423,9 +483,10 @@ impl CollisionWorld {
         scope: CheckScope,
     ) -> Option<(BodyId, BodyId)> {
         let mut hit = None;
-        self.each_pair(link_poses, objects, scope, |a, pa, b, pb| {
-            if bodies_hit(a.1, &pa, b.1, &pb) {
-                hit = Some((a.0, b.0));
+        let limit = std::cell::Cell::new(f64::MIN_POSITIVE);
+        self.each_pair(link_poses, objects, scope, &limit, |a, b| {
+            if bodies_hit(a, b) {
+                hit = Some((a.id, b.id));
                 ControlFlow::Break(())
             } else {
                 ControlFlow::Continue(())
@@ -436,67 +497,113 @@ impl CollisionWorld {
 
     /// Visits every pair of bodies the scope asks to test: links against obstacles and objects,
     /// the robot's self-collision pairs, moving objects against obstacles and other objects.
+    /// Pairs whose bounding spheres are farther apart than `limit` (which `f` may lower) are
+    /// skipped.
     fn each_pair<'w>(
         &'w self,
         link_poses: &[Iso3],
         objects: &[ObjectPose],
         scope: CheckScope,
-        mut f: impl FnMut((BodyId, &'w Body), Iso3, (BodyId, &'w Body), Iso3) -> ControlFlow<()>,
+        limit: &std::cell::Cell<f64>,
+        mut f: impl FnMut(&Placed<'w>, &Placed<'w>) -> ControlFlow<()>,
     ) {
         // Object poses are few; a fixed buffer avoids allocating on the hot path.
-        let mut buf = [Iso3::identity(); 16];
-        let heap: Vec<Iso3>;
-        let object_poses: &[Iso3] = if objects.len() <= buf.len() {
-            for (b, o) in buf.iter_mut().zip(objects) {
-                *b = o.isometry();
+        let n = self.objects.len().min(objects.len());
+        let mut buf = [(Iso3::identity(), Point3::origin()); 16];
+        let heap: Vec<(Iso3, Point3)>;
+        let place = |i: usize| {
+            let pose = objects[i].isometry();
+            (pose, pose * self.objects[i].centre)
+        };
+        let object_at: &[(Iso3, Point3)] = if n <= buf.len() {
+            for (i, b) in buf.iter_mut().enumerate().take(n) {
+                *b = place(i);
             }
-            &buf[..objects.len()]
+            &buf[..n]
         } else {
-            heap = objects.iter().map(ObjectPose::isometry).collect();
+            heap = (0..n).map(place).collect();
             &heap
         };
+        let placed_object = |i: usize| Placed {
+            id: BodyId::Object(i),
+            body: &self.objects[i],
+            pose: object_at[i].0,
+            centre: object_at[i].1,
+        };
+        let placed_link = |l: usize| {
+            let body = &self.links[l];
+            let pose = link_poses[l];
+            Placed {
+                id: BodyId::Link(l),
+                body,
+                pose,
+                centre: pose * body.centre,
+            }
+        };
+        let placed_obstacle = |o: usize| {
+            let (body, pose, centre) = &self.obstacles[o];
+            Placed {
+                id: BodyId::Obstacle(o),
+                body,
+                pose: *pose,
+                centre: *centre,
+            }
+        };
+        let near = |a: &Placed, b: &Placed| {
+            let r = a.body.radius + b.body.radius + limit.get().max(0.0);
+            (a.centre - b.centre).norm_squared() <= r * r
+        };
         macro_rules! visit {
-            ($a:expr, $pa:expr, $b:expr, $pb:expr) => {
-                if !scope.allows($a.0, $b.0) && f($a, $pa, $b, $pb).is_break() {
+            ($a:expr, $b:expr) => {
+                if near($a, $b) && !scope.allows($a.id, $b.id) && f($a, $b).is_break() {
                     return;
                 }
             };
         }
-        for (l, (link, lp)) in self.links.iter().zip(link_poses).enumerate() {
-            let me = (BodyId::Link(l), link);
-            for (o, (ob, op)) in self.obstacles.iter().enumerate() {
-                visit!(me, *lp, (BodyId::Obstacle(o), ob), *op);
+        for l in 0..self.links.len().min(link_poses.len()) {
+            let me = placed_link(l);
+            for o in 0..self.obstacles.len() {
+                visit!(&me, &placed_obstacle(o));
             }
-            for (o, (ob, op)) in self.objects.iter().zip(object_poses).enumerate() {
-                visit!(me, *lp, (BodyId::Object(o), ob), *op);
+            for o in 0..n {
+                visit!(&me, &placed_object(o));
             }
         }
         for &(a, b) in &self.self_pairs {
-            visit!(
-                (BodyId::Link(a), &self.links[a]),
-                link_poses[a],
-                (BodyId::Link(b), &self.links[b]),
-                link_poses[b]
-            );
+            visit!(&placed_link(a), &placed_link(b));
         }
-        let all: Vec<usize>;
-        let moving = match scope.moving_objects {
-            Some(m) => m,
-            None => {
-                all = (0..self.objects.len()).collect();
-                &all
+        let count = n;
+        let mut visit_moving = |i: usize| -> ControlFlow<()> {
+            let me = &placed_object(i);
+            for o in 0..self.obstacles.len() {
+                let ob = placed_obstacle(o);
+                if near(me, &ob) && !scope.allows(me.id, ob.id) {
+                    f(me, &ob)?;
+                }
             }
-        };
-        for &i in moving {
-            let me = (BodyId::Object(i), &self.objects[i]);
-            for (o, (ob, op)) in self.obstacles.iter().enumerate() {
-                visit!(me, object_poses[i], (BodyId::Obstacle(o), ob), *op);
-            }
-            for (o, (ob, op)) in self.objects.iter().zip(object_poses).enumerate() {
+            for o in 0..n {
                 // With every object moving, test each unordered pair once.
                 let skip = o == i || (scope.moving_objects.is_none() && o < i);
-                if !skip {
-                    visit!(me, object_poses[i], (BodyId::Object(o), ob), *op);
+                let ob = placed_object(o);
+                if !skip && near(me, &ob) && !scope.allows(me.id, ob.id) {
+                    f(me, &ob)?;
+                }
+            }
+            ControlFlow::Continue(())
+        };
+        match scope.moving_objects {
+            Some(m) => {
+                for &i in m.iter().filter(|&&i| i < count) {
+                    if visit_moving(i).is_break() {
+                        return;
+                    }
+                }
+            }
+            None => {
+                for i in 0..count {
+                    if visit_moving(i).is_break() {
+                        return;
+                    }
                 }
             }
         }
@@ -517,21 +624,19 @@ impl CollisionWorld {
         cap: f64,
     ) -> f64 {
         self.queries.fetch_add(1, Ordering::Relaxed);
-        let mut best = cap;
-        self.each_pair(link_poses, objects, scope, |a, pa, b, pb| {
-            for x in &a.1.parts {
-                for y in &b.1.parts {
-                    if parts_gap(x, &pa, y, &pb, best).is_some() {
-                        best = best.min(parts_distance(x, &pa, y, &pb));
-                        if best <= 0.0 {
-                            return ControlFlow::Break(());
-                        }
+        let best = std::cell::Cell::new(cap);
+        self.each_pair(link_poses, objects, scope, &best, |a, b| {
+            each_part_pair(a, b, |x, cx, y, cy| {
+                if parts_gap(x, cx, &a.pose, y, cy, &b.pose, best.get()).is_some() {
+                    best.set(best.get().min(parts_distance(x, &a.pose, y, &b.pose)));
+                    if best.get() <= 0.0 {
+                        return ControlFlow::Break(());
                     }
                 }
-            }
-            ControlFlow::Continue(())
+                ControlFlow::Continue(())
+            })
         });
-        let best = best.max(0.0);
+        let best = best.get().max(0.0);
         if best > 0.0 {
             self.free.fetch_add(1, Ordering::Relaxed);
         }
