@@ -33,6 +33,29 @@ pub fn plan(
     max_chain: usize,
     ctx: &mut PropagateCtx,
 ) -> EspResult {
+    plan_checked(
+        problem,
+        from,
+        target,
+        robot_free,
+        max_chain,
+        ctx,
+        &mut |_| true,
+    )
+}
+
+/// As [`plan`], handing each primitive application's segments to `accept` as soon as they
+/// are made; chaining stops when it returns false (the motion was blocked), so no primitive
+/// works on a motion that cannot be used.
+pub fn plan_checked(
+    problem: &Problem,
+    from: &Config,
+    target: &Config,
+    robot_free: bool,
+    max_chain: usize,
+    ctx: &mut PropagateCtx,
+    accept: &mut dyn FnMut(&[Segment]) -> bool,
+) -> EspResult {
     let tol = problem.tolerance;
     let mut cur = from.clone();
     let mut out = EspResult::default();
@@ -56,7 +79,11 @@ pub fn plan(
             let prop = p.propagate(&cur, target, ctx);
             if let Some(last) = prop.segments.last() {
                 cur = last.end().clone();
+                let free = accept(&prop.segments);
                 out.segments.extend(prop.segments);
+                if !free {
+                    return out;
+                }
                 progressed = true;
                 break;
             }

@@ -195,34 +195,61 @@ impl<'a> Search<'a> {
         phase: Phase,
     ) -> (Option<usize>, bool) {
         let sw = Stopwatch::start();
-        let mut ctx = PropagateCtx::new(self.problem, &mut self.rng);
         let vertex = tree.configs[at].clone();
-        let plan = match tree.direction {
-            Direction::Forward => esp::plan(
-                self.problem,
-                &vertex,
-                target,
-                robot_free,
-                self.p.max_chain,
-                &mut ctx,
-            ),
-            Direction::Backward => esp::plan(
-                self.problem,
-                target,
-                &vertex,
-                false,
-                self.p.max_chain,
-                &mut ctx,
-            ),
-        };
-        self.stats.ik_s += ctx.ik_seconds;
-        // A backward motion that does not end at the vertex cannot join the tree.
-        let usable = tree.direction == Direction::Forward || plan.reached;
-        let result = if usable && !plan.segments.is_empty() {
-            let e = self.ext.extend(tree, at, &plan.segments);
-            (e.added.last().copied(), e.complete && plan.reached)
-        } else {
-            (None, false)
+        let result = match tree.direction {
+            Direction::Forward => {
+                // Each primitive application is checked and added as soon as it is made, so
+                // nothing is computed beyond the first collision.
+                let Search {
+                    problem, rng, ext, ..
+                } = self;
+                let mut ctx = PropagateCtx::new(problem, rng);
+                let mut last = at;
+                let mut added_any = false;
+                let mut complete = true;
+                let mut accept = |segments: &[Segment]| {
+                    let e = ext.extend(tree, last, segments);
+                    if let Some(&v) = e.added.last() {
+                        last = v;
+                        added_any = true;
+                    }
+                    complete = e.complete;
+                    e.complete
+                };
+                let plan = esp::plan_checked(
+                    problem,
+                    &vertex,
+                    target,
+                    robot_free,
+                    self.p.max_chain,
+                    &mut ctx,
+                    &mut accept,
+                );
+                self.stats.ik_s += ctx.ik_seconds;
+                (
+                    added_any.then_some(last),
+                    added_any && complete && plan.reached,
+                )
+            }
+            Direction::Backward => {
+                let mut ctx = PropagateCtx::new(self.problem, &mut self.rng);
+                let plan = esp::plan(
+                    self.problem,
+                    target,
+                    &vertex,
+                    false,
+                    self.p.max_chain,
+                    &mut ctx,
+                );
+                self.stats.ik_s += ctx.ik_seconds;
+                // A backward motion that does not end at the vertex cannot join the tree.
+                if plan.reached && !plan.segments.is_empty() {
+                    let e = self.ext.extend(tree, at, &plan.segments);
+                    (e.added.last().copied(), e.complete)
+                } else {
+                    (None, false)
+                }
+            }
         };
         match phase {
             Phase::Propagate => sw.stop(&mut self.stats.propagate_s),
