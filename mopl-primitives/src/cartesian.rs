@@ -85,12 +85,22 @@ pub fn follow(
     let mut out: Vec<(f64, Vec<f64>)> = Vec::with_capacity(n);
     let full = 1.0 / n as f64;
     let (mut s, mut ds, mut halvings) = (0.0_f64, full, 0);
+    let mut guess = q0.to_vec();
     while s < 1.0 {
         let next = if s + ds > 1.0 - 1e-12 { 1.0 } else { s + ds };
-        let seed = out.last().map_or(q0, |(_, q)| q.as_slice());
+        let last = out.last().map_or(q0, |(_, q)| q.as_slice());
+        // The search starts from the last two solutions extrapolated: on a smooth path IK then
+        // converges in an iteration or two.
+        guess.copy_from_slice(last);
+        if let [.., (s1, q1), (s2, q2)] = out.as_slice() {
+            let k = (next - s2) / (s2 - s1);
+            for ((g, a), b) in guess.iter_mut().zip(q1).zip(q2) {
+                *g = b + (b - a) * k;
+            }
+        }
         let q = ctx
-            .solve_ik_near(&pose_goal(&pose(next)), seed)
-            .filter(|q| max_joint_delta(seed, q) <= p.max_joint_step);
+            .solve_ik_near(&pose_goal(&pose(next)), &guess)
+            .filter(|q| max_joint_delta(last, q) <= p.max_joint_step);
         match q {
             Some(q) => {
                 // A halved step stays halved: growing it again would fail and halve at every

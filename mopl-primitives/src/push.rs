@@ -78,15 +78,20 @@ pub struct HandParams {
     pub tilt: f64,
     /// Turn of the hand about its own axis.
     pub roll: f64,
+    /// The hand may also push mirrored across the vertical plane of the push (yaw and roll
+    /// negated), used where the first side is out of reach: an arm pushing across itself
+    /// reaches only one side of an object near its base.
+    pub either_side: bool,
 }
 
 impl HandParams {
-    /// The tool orientation for pushing along the horizontal direction `dir`.
-    fn orientation(&self, dir: (f64, f64)) -> UnitQuaternion<f64> {
+    /// The tool orientation for pushing along the horizontal direction `dir`, mirrored or not.
+    fn orientation(&self, dir: (f64, f64), mirrored: bool) -> UnitQuaternion<f64> {
         let heading = dir.1.atan2(dir.0);
-        UnitQuaternion::from_euler_angles(0.0, 0.0, heading + self.yaw)
+        let sign = if mirrored { -1.0 } else { 1.0 };
+        UnitQuaternion::from_euler_angles(0.0, 0.0, heading + sign * self.yaw)
             * UnitQuaternion::from_euler_angles(0.0, std::f64::consts::FRAC_PI_2 + self.tilt, 0.0)
-            * UnitQuaternion::from_euler_angles(0.0, 0.0, self.roll)
+            * UnitQuaternion::from_euler_angles(0.0, 0.0, sign * self.roll)
     }
 }
 
@@ -168,7 +173,7 @@ impl Push {
                 .any(|s| s.holds(from, tol) && s.holds(to, tol))
     }
 
-    fn tool_goal(&self, at: &ObjectPose, dir: (f64, f64)) -> IkGoal {
+    fn tool_goal(&self, at: &ObjectPose, dir: (f64, f64), mirrored: bool) -> IkGoal {
         IkGoal {
             position: Point3::new(
                 at.x - self.params.stand_off * dir.0,
@@ -176,7 +181,7 @@ impl Push {
                 at.z + self.params.height_offset,
             ),
             orientation: match &self.params.hand {
-                Some(h) => Orientation::Fixed(h.orientation(dir)),
+                Some(h) => Orientation::Fixed(h.orientation(dir, mirrored)),
                 None => Orientation::Free,
             },
         }
@@ -229,7 +234,17 @@ impl Primitive for Push {
         } else {
             ObjectPose::new(a.x + dir.0 * length, a.y + dir.1 * length, a.z, a.yaw)
         };
-        let Some(q_stand) = ctx.solve_ik(&self.tool_goal(&a, dir), &from.robot) else {
+        let mirror = self.params.hand.is_some_and(|h| h.either_side);
+        let Some((q_stand, mirrored)) = ctx
+            .solve_ik(&self.tool_goal(&a, dir, false), &from.robot)
+            .map(|q| (q, false))
+            .or_else(|| {
+                mirror
+                    .then(|| ctx.solve_ik(&self.tool_goal(&a, dir, true), &from.robot))
+                    .flatten()
+                    .map(|q| (q, true))
+            })
+        else {
             return Propagation::default();
         };
         let mut segments: Vec<Segment> = Vec::new();
@@ -239,7 +254,7 @@ impl Primitive for Push {
         };
         let Some(c) = self.params.cartesian else {
             // One joint-space line: the base's joints are its position, so this is straight.
-            let Some(q_end) = ctx.solve_ik(&self.tool_goal(&end, dir), &q_stand) else {
+            let Some(q_end) = ctx.solve_ik(&self.tool_goal(&end, dir, mirrored), &q_stand) else {
                 return Propagation::default();
             };
             segments.extend(self.transit.line_to(from, &q_stand));
