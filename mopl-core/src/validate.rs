@@ -1255,4 +1255,17 @@ mod tests {
             "{v}"
         );
     }
+
+    #[test]
+    fn grasp_out_of_the_hands_reach_is_rejected() {
+        let v = violation(vec![hold(vec![
+            cfg(-1.0, 0.0, 0.0, 0.0),
+            cfg(-1.0, 0.5, 0.0, 0.5),
+        ])]);
+        assert_eq!((v.segment, v.t), (0, 0.0));
+        assert!(
+            matches!(&v.kind, ViolationKind::GraspOutOfReach { object, gap } if object == "can" && (gap - 0.6).abs() < 1e-9),
+            "{v}"
+        );
+    }
 }

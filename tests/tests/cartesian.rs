@@ -1,0 +1,72 @@
+//! Laws of Cartesian path following on the bundled KUKA arm: every IK point lies on the straight
+//! tool path it follows, consecutive points never jump further than allowed, and the followed
+//! fraction only grows.
+
+use mopl_core::{Iso3, PropagateCtx, Rng};
+use mopl_primitives::CartesianParams;
+use mopl_primitives::cartesian::{follow, interpolate, max_joint_delta, points};
+use mopl_tests::build;
+use nalgebra::Translation3;
+use proptest::prelude::*;
+use rand::SeedableRng;
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+    #[test]
+    fn followed_points_lie_on_the_path_without_jumps(
+        q in proptest::collection::vec(-1.2f64..1.2, 7),
+        d in proptest::array::uniform3(-0.1f64..0.1),
+        seed in 0u64..1000,
+    ) {
+        let b = build("kuka_table");
+        let p = &b.problem;
+        let robot = &*p.robot;
+        let params = CartesianParams { step: 0.02, max_joint_step: 0.04 };
+        let t0 = robot.tool_pose(&q);
+        let t1: Iso3 = Translation3::new(d[0], d[1], d[2]) * t0;
+        let mut rng = Rng::seed_from_u64(seed);
+        let mut ctx = PropagateCtx::new(p, &mut rng);
+        let n = points(&t0, &t1, &params);
+        let path = follow(&mut ctx, &q, n, &params, |s| interpolate(&t0, &t1, s));
+        let mut last_s = 0.0;
+        let mut last_q = q.clone();
+        for (s, qk) in &path {
+            prop_assert!(*s > last_s && *s <= 1.0);
+            prop_assert!(max_joint_delta(&last_q, qk) <= params.max_joint_step);
+            prop_assert!(robot.within_limits(qk, 0.0));
+            let want = interpolate(&t0, &t1, *s);
+            let got = robot.tool_pose(qk);
+            prop_assert!((got.translation.vector - want.translation.vector).norm() < 1e-5);
+            prop_assert!(got.rotation.angle_to(&want.rotation) < 1e-5);
+            last_s = *s;
+            last_q = qk.clone();
+        }
+    }
+}
+
+#[test]
+fn a_lift_from_a_grasp_is_followed_to_its_end() {
+    let b = build("kuka_table");
+    let p = &b.problem;
+    let robot = &*p.robot;
+    let grasp = mopl_primitives::GraspParams {
+        height: 0.02,
+        rpy: [0.0, 2.3561945, 0.0],
+        ..Default::default()
+    };
+    let mut rng = Rng::seed_from_u64(1);
+    let mut ctx = PropagateCtx::new(p, &mut rng);
+    let q = ctx
+        .solve_ik(&grasp.goal(&p.start.objects[2]), &p.start.robot)
+        .expect("the third cylinder can be grasped");
+    let t0 = robot.tool_pose(&q);
+    let t1: Iso3 = Translation3::new(0.0, 0.0, 0.12) * t0;
+    let params = CartesianParams::default();
+    let path = follow(&mut ctx, &q, points(&t0, &t1, &params), &params, |s| {
+        interpolate(&t0, &t1, s)
+    });
+    let (s, q_end) = path.last().expect("the lift starts");
+    assert_eq!(*s, 1.0);
+    let end = robot.tool_pose(q_end);
+    assert!((end.translation.vector - t1.translation.vector).norm() < 1e-5);
+}
