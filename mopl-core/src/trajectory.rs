@@ -135,16 +135,55 @@ impl Trajectory {
         len
     }
 
-    /// Number of segments (runs of one primitive) of each kind: (transits, pushes, transfers).
+    /// How many times each kind of motion is applied: (transits, pushes, transfers). A transit
+    /// is a run of free segments; a push one pushing segment; a transfer a run of segments
+    /// holding the same object (grasp, lift, carry, lower: one pick-and-place).
     pub fn primitive_counts(&self) -> (usize, usize, usize) {
         let mut c = (0, 0, 0);
+        let mut previous: Option<Contact> = None;
         for s in &self.segments {
             match s.contact {
+                Contact::Free if previous == Some(Contact::Free) => {}
                 Contact::Free => c.0 += 1,
                 Contact::Push { .. } => c.1 += 1,
+                Contact::Hold { .. } if previous == Some(s.contact) => {}
                 Contact::Hold { .. } => c.2 += 1,
             }
+            previous = Some(s.contact);
         }
         c
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::space::ObjectPose;
+
+    #[test]
+    fn a_pick_and_place_counts_once_and_pushes_each() {
+        let c = Config {
+            robot: vec![0.0],
+            objects: vec![ObjectPose::new(0.0, 0.0, 0.0, 0.0)],
+        };
+        let seg = |contact: Contact| {
+            let kind = match contact {
+                Contact::Free => PrimitiveKind::Transit,
+                _ => PrimitiveKind::Transfer,
+            };
+            Segment::line("p", kind, contact, c.clone(), c.clone())
+        };
+        let (free, push, hold) = (
+            Contact::Free,
+            Contact::Push { object: 0 },
+            Contact::Hold { object: 0 },
+        );
+        let t = Trajectory {
+            segments: [free, free, hold, hold, free, push, push, free]
+                .into_iter()
+                .map(seg)
+                .collect(),
+        };
+        assert_eq!(t.primitive_counts(), (3, 2, 1));
     }
 }

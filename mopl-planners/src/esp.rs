@@ -40,13 +40,25 @@ pub fn plan(
         robot_free,
         max_chain,
         ctx,
-        &mut |_| true,
+        &mut |_| Accepted::All,
     )
 }
 
+/// How much of a primitive application's motion the caller could use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Accepted {
+    /// All of it: chaining goes on from its end.
+    All,
+    /// A first part: chaining stops there.
+    Part,
+    /// Nothing (blocked at once): the next useful primitive is tried instead.
+    Nothing,
+}
+
 /// As [`plan`], handing each primitive application's segments to `accept` as soon as they
-/// are made; chaining stops when it returns false (the motion was blocked), so no primitive
-/// works on a motion that cannot be used.
+/// are made. A motion used only in part ends the chain, so no primitive works on a motion that
+/// cannot be used; a motion blocked at once counts as no progress, so the next useful
+/// primitive gets its turn (a push may get in where a carry collides).
 pub fn plan_checked(
     problem: &Problem,
     from: &Config,
@@ -54,7 +66,7 @@ pub fn plan_checked(
     robot_free: bool,
     max_chain: usize,
     ctx: &mut PropagateCtx,
-    accept: &mut dyn FnMut(&[Segment]) -> bool,
+    accept: &mut dyn FnMut(&[Segment]) -> Accepted,
 ) -> EspResult {
     let tol = problem.tolerance;
     let mut cur = from.clone();
@@ -77,15 +89,22 @@ pub fn plan_checked(
         let mut progressed = false;
         for p in &useful {
             let prop = p.propagate(&cur, target, ctx);
-            if let Some(last) = prop.segments.last() {
-                cur = last.end().clone();
-                let free = accept(&prop.segments);
-                out.segments.extend(prop.segments);
-                if !free {
+            let Some(last) = prop.segments.last() else {
+                continue;
+            };
+            let end = last.end().clone();
+            match accept(&prop.segments) {
+                Accepted::Nothing => continue,
+                Accepted::Part => {
+                    out.segments.extend(prop.segments);
                     return out;
                 }
-                progressed = true;
-                break;
+                Accepted::All => {
+                    cur = end;
+                    out.segments.extend(prop.segments);
+                    progressed = true;
+                    break;
+                }
             }
         }
         if !progressed {

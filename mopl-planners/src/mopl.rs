@@ -209,12 +209,18 @@ impl<'a> Search<'a> {
                 let mut complete = true;
                 let mut accept = |segments: &[Segment]| {
                     let e = ext.extend(tree, last, segments);
-                    if let Some(&v) = e.added.last() {
-                        last = v;
-                        added_any = true;
-                    }
                     complete = e.complete;
-                    e.complete
+                    // Blocked before the first vertex: nothing of it is in the tree.
+                    let Some(&v) = e.added.last() else {
+                        return esp::Accepted::Nothing;
+                    };
+                    last = v;
+                    added_any = true;
+                    if e.complete {
+                        esp::Accepted::All
+                    } else {
+                        esp::Accepted::Part
+                    }
                 };
                 let plan = esp::plan_checked(
                     problem,

@@ -9,6 +9,7 @@ use mopl_core::{
     Propagation, Segment,
 };
 use nalgebra::{Translation3, UnitQuaternion};
+use rand::RngExt;
 use serde::Deserialize;
 
 use crate::Transit;
@@ -234,17 +235,19 @@ impl Primitive for Push {
         } else {
             ObjectPose::new(a.x + dir.0 * length, a.y + dir.1 * length, a.z, a.yaw)
         };
-        let mirror = self.params.hand.is_some_and(|h| h.either_side);
-        let Some((q_stand, mirrored)) = ctx
-            .solve_ik(&self.tool_goal(&a, dir, false), &from.robot)
-            .map(|q| (q, false))
-            .or_else(|| {
-                mirror
-                    .then(|| ctx.solve_ik(&self.tool_goal(&a, dir, true), &from.robot))
-                    .flatten()
-                    .map(|q| (q, true))
-            })
-        else {
+        // With either side allowed, the side is drawn at random and the other tried when IK
+        // fails: a side that is reachable but blocked must not shut out the other for good.
+        let either = self.params.hand.is_some_and(|h| h.either_side);
+        let first = either && ctx.rng.random_bool(0.5);
+        let sides: &[bool] = match (either, first) {
+            (false, _) => &[false],
+            (true, false) => &[false, true],
+            (true, true) => &[true, false],
+        };
+        let Some((q_stand, mirrored)) = sides.iter().find_map(|&m| {
+            ctx.solve_ik(&self.tool_goal(&a, dir, m), &from.robot)
+                .map(|q| (q, m))
+        }) else {
             return Propagation::default();
         };
         let mut segments: Vec<Segment> = Vec::new();

@@ -37,9 +37,10 @@ pub trait Kinematics {
     /// World pose of the tool frame for joint vector `q`.
     fn tool_pose(&self, q: &[f64]) -> Iso3;
     /// Geometric Jacobian of the tool frame's origin for `q`, written into `out` (6 × dof): rows
-    /// 0..3 the linear velocity, rows 3..6 the angular velocity, both in the world frame.
-    /// Called once per IK iteration: implementations should not allocate.
-    fn tool_jacobian(&self, q: &[f64], out: &mut Matrix6xX<f64>);
+    /// 0..3 the linear velocity, rows 3..6 the angular velocity, both in the world frame; returns
+    /// the tool pose, which the Jacobian needs anyway. Called once per IK iteration:
+    /// implementations should not allocate.
+    fn tool_jacobian(&self, q: &[f64], out: &mut Matrix6xX<f64>) -> Iso3;
 }
 
 /// Settings of [`DlsIk`]; the defaults are the original planner's (SCENARIOS.md: λ = 1e-3, 100
@@ -189,7 +190,9 @@ impl DlsIk {
         let mut checkpoint = f64::INFINITY;
         // One more pass than steps so the last step's result is checked too.
         for it in 0..=p.max_iterations {
-            let pose = k.tool_pose(q);
+            // One pass of forward kinematics gives the pose and the Jacobian; the Jacobian of
+            // the final, converged iteration is the only one not used.
+            let pose = k.tool_jacobian(q, &mut w.j);
             let (e, ang_err) = task_error(goal, angular, &pose);
             let pos_err = e.fixed_rows::<3>(0).norm();
             if !(pos_err.is_finite() && ang_err.is_finite()) {
@@ -210,7 +213,6 @@ impl DlsIk {
                 }
                 checkpoint = err;
             }
-            k.tool_jacobian(q, &mut w.j);
             let masked = mask_angular(angular, &mut w.j);
 
             // The null-space velocity: gradient descent on Σ (qᵢ − midᵢ)² / spanᵢ, faded with the
@@ -500,8 +502,9 @@ mod tests {
             t * self.tool
         }
 
-        fn tool_jacobian(&self, q: &[f64], out: &mut Matrix6xX<f64>) {
-            let tip = self.tool_pose(q).translation.vector;
+        fn tool_jacobian(&self, q: &[f64], out: &mut Matrix6xX<f64>) -> Iso3 {
+            let tool = self.tool_pose(q);
+            let tip = tool.translation.vector;
             let mut t = Iso3::identity();
             for (i, ((off, axis), v)) in self.joints.iter().zip(q).enumerate() {
                 t *= off;
@@ -511,6 +514,7 @@ mod tests {
                 out.fixed_view_mut::<3, 1>(3, i).copy_from(&a);
                 t *= Iso3::rotation(axis.into_inner() * *v);
             }
+            tool
         }
     }
 

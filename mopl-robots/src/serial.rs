@@ -749,8 +749,8 @@ impl crate::ik::Kinematics for SerialChain {
         Robot::tool_pose(self, q)
     }
 
-    fn tool_jacobian(&self, q: &[f64], out: &mut Matrix6xX<f64>) {
-        self.jacobian_into(q, out);
+    fn tool_jacobian(&self, q: &[f64], out: &mut Matrix6xX<f64>) -> Iso3 {
+        self.jacobian_into(q, out)
     }
 }
 
