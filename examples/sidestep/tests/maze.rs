@@ -133,8 +133,8 @@ fn the_default_registry_does_not_know_sidestep() {
     let m = e.to_string();
     assert!(
         m.contains(
-            "primitives[0].kind: unknown primitive kind `sidestep`, expected `push` or \
-                    `transit`"
+            "primitives[0].kind: unknown primitive kind `sidestep`, expected `pickup`, `push`, \
+                    `transfer_rigid` or `transit`"
         ),
         "{m}"
     );
