@@ -197,12 +197,6 @@ pub enum ViolationKind {
         /// How far the object's centre is ahead of that point along the push (m); ≤ 0.
         lead: f64,
     },
-    /// A held segment starts with the object neither resting on a support (a pickup) nor held
-    /// the same way at the end of the previous segment (a carry continued).
-    GraspInMidAir {
-        /// The object.
-        object: String,
-    },
     /// A held segment starts with the object out of the hand's reach.
     GraspOutOfReach {
         /// The object.
@@ -311,10 +305,6 @@ impl fmt::Display for Violation {
                 f,
                 "the tool is not behind pushed `{object}` (object leads by {lead:.4} m)"
             ),
-            K::GraspInMidAir { object } => write!(
-                f,
-                "`{object}` is grasped away from any support and not held so before"
-            ),
             K::GraspOutOfReach { object, gap } => write!(
                 f,
                 "held `{object}` is out of the hand's reach (gap {gap:.4} m)"
@@ -383,7 +373,6 @@ pub fn validate(
         links: vec![Iso3::identity(); problem.robot.links().len()],
         allowed: Vec::new(),
         supports: vec![false; problem.supports.len()],
-        last_hold: None,
         checks: 0,
     };
     let mut buf = problem.start.clone();
@@ -446,8 +435,6 @@ struct Validator<'a> {
     allowed: Vec<(BodyId, BodyId)>,
     /// For a push: the supports that have held the object at every check point so far.
     supports: Vec<bool>,
-    /// The object held at the end of the previous segment, with its grasp.
-    last_hold: Option<(usize, Iso3)>,
     checks: u64,
 }
 
@@ -527,13 +514,9 @@ impl Validator<'_> {
 
         self.allowed = CollisionWorld::allowed_pairs(&*p.robot, &seg.contact);
         let mut mode = self.mode(seg);
-        if let Mode::Hold { object, grasp } = &mode {
-            self.hold_start(seg, *object, grasp).map_err(|k| (0.0, k))?;
+        if let Mode::Hold { object, .. } = &mode {
+            self.hold_start(seg, *object).map_err(|k| (0.0, k))?;
         }
-        self.last_hold = match &mode {
-            Mode::Hold { object, grasp } => Some((*object, *grasp)),
-            _ => None,
-        };
         for (k, w) in seg.waypoints.windows(2).enumerate() {
             let delta = w[0].max_delta(&w[1]);
             let steps = (delta / self.step).ceil();
@@ -563,22 +546,13 @@ impl Validator<'_> {
         Ok(())
     }
 
-    /// A held segment starts from a grasp: the object rests on a support (a pickup) or the
-    /// previous segment held it the same way (a carry continued), and the hand reaches it.
-    fn hold_start(&mut self, seg: &Segment, i: usize, grasp: &Iso3) -> Result<(), ViolationKind> {
+    /// A held segment starts with the object in the hand's reach. That it starts from a resting
+    /// pose (a pickup) or from the previous segment's hold (a carry continued) needs no check
+    /// here: every segment ends with each object it does not hold on a support.
+    fn hold_start(&mut self, seg: &Segment, i: usize) -> Result<(), ViolationKind> {
         let p = self.problem;
         let start = seg.start();
         let name = || p.objects[i].name.clone();
-        let resting = p.support_of(&start.objects[i]).is_some();
-        let continued = self.last_hold.is_some_and(|(o, g)| {
-            o == i
-                && (g.translation.vector - grasp.translation.vector).norm()
-                    <= self.opts.grasp_tolerance
-                && g.rotation.angle_to(&grasp.rotation) <= self.opts.grasp_tolerance
-        });
-        if !resting && !continued {
-            return Err(ViolationKind::GraspInMidAir { object: name() });
-        }
         p.robot.link_poses(&start.robot, &mut self.links);
         let gap = self.tool_gap(&start.objects, i);
         if gap.is_nan() || gap > self.opts.contact_tolerance {

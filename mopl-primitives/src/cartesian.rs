@@ -2,7 +2,7 @@
 //! kinematics at closely spaced points, each solve warm-started from the last.
 
 use mopl_core::robot::{IkGoal, Orientation};
-use mopl_core::{Iso3, Point3, PropagateCtx};
+use mopl_core::{Config, Contact, Iso3, Point3, PrimitiveKind, PropagateCtx, Segment};
 use nalgebra::UnitQuaternion;
 use serde::Deserialize;
 
@@ -116,6 +116,40 @@ pub fn follow(
         }
     }
     out
+}
+
+/// The straight tool motion from `t0` (where `q0` puts the tool) to `t1` as one segment of
+/// primitive `name` in `contact`, each point's configuration made by `config(s, q)`; `None` when
+/// not even its first step was followed. True when it reached `t1`.
+#[allow(clippy::too_many_arguments)]
+pub fn straight_segment(
+    ctx: &mut PropagateCtx,
+    name: &str,
+    contact: Contact,
+    q0: &[f64],
+    t0: &Iso3,
+    t1: &Iso3,
+    p: &CartesianParams,
+    mut config: impl FnMut(f64, Vec<f64>) -> Config,
+) -> (Option<Segment>, bool) {
+    let path = follow(ctx, q0, points(t0, t1, p), p, |s| interpolate(t0, t1, s));
+    let complete = path.last().is_some_and(|(s, _)| *s >= 1.0);
+    if path.is_empty() {
+        return (None, false);
+    }
+    let mut waypoints = vec![config(0.0, q0.to_vec())];
+    waypoints.extend(path.into_iter().map(|(s, q)| config(s, q)));
+    let kind = match contact {
+        Contact::Free => PrimitiveKind::Transit,
+        _ => PrimitiveKind::Transfer,
+    };
+    let segment = Segment {
+        primitive: name.to_owned(),
+        kind,
+        contact,
+        waypoints,
+    };
+    (Some(segment), complete)
 }
 
 /// Largest absolute difference of two joint vectors.

@@ -9,7 +9,7 @@ use nalgebra::Translation3;
 use serde::Deserialize;
 
 use crate::Transit;
-use crate::cartesian::{self, follow, pose_goal};
+use crate::cartesian::{pose_goal, straight_segment};
 use crate::grasp::{GraspParams, grasp_of, tool_for};
 
 /// Parameters of [`Pickup`].
@@ -38,16 +38,6 @@ impl Pickup {
             transit,
         })
     }
-
-    /// Objects worth picking up towards `towards`: resting now, elsewhere there.
-    fn candidates<'c>(
-        &self,
-        from: &'c Config,
-        towards: &'c Config,
-        problem: &'c Problem,
-    ) -> impl Iterator<Item = usize> + 'c {
-        from.moved_objects(towards, problem.tolerance)
-    }
 }
 
 impl Primitive for Pickup {
@@ -62,7 +52,10 @@ impl Primitive for Pickup {
     /// Useful when every object rests on a support and some object must move.
     fn is_useful(&self, from: &Config, towards: &Config, problem: &Problem) -> bool {
         from.objects.iter().all(|o| problem.support_of(o).is_some())
-            && self.candidates(from, towards, problem).next().is_some()
+            && from
+                .moved_objects(towards, problem.tolerance)
+                .next()
+                .is_some()
     }
 
     /// Picks up the object nearest to the tool among those that must move. When `towards`
@@ -71,8 +64,8 @@ impl Primitive for Pickup {
         let problem = ctx.problem;
         let robot = &*problem.robot;
         let tool = robot.tool_pose(&from.robot).translation.vector;
-        let nearest = self
-            .candidates(from, towards, problem)
+        let nearest = from
+            .moved_objects(towards, problem.tolerance)
             .map(|i| (i, (from.objects[i].position().coords - tool).norm_squared()))
             .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
         let Some((i, _)) = nearest else {
@@ -106,22 +99,24 @@ impl Primitive for Pickup {
             }
             c
         };
-        let n = cartesian::points(&t_pre, &t_grasp, &g.cartesian);
-        let approach = follow(ctx, &q_pre, n, &g.cartesian, |s| {
-            cartesian::interpolate(&t_pre, &t_grasp, s)
-        });
-        let complete = approach.last().is_some_and(|(s, _)| *s >= 1.0);
-        let mut waypoints = vec![at(q_pre.clone(), None)];
-        waypoints.extend(approach.into_iter().map(|(_, q)| at(q, None)));
-        let q_at = waypoints.last().expect("not empty").robot.clone();
-        if waypoints.len() > 1 {
-            segments.push(Segment {
-                primitive: self.name.clone(),
-                kind: PrimitiveKind::Transit,
-                contact: Contact::Free,
-                waypoints,
-            });
-        }
+        let (approach, complete) = straight_segment(
+            ctx,
+            &self.name,
+            Contact::Free,
+            &q_pre,
+            &t_pre,
+            &t_grasp,
+            &g.cartesian,
+            |_, q| at(q, None),
+        );
+        let Some(approach) = approach else {
+            return Propagation {
+                segments,
+                reached: false,
+            };
+        };
+        let q_at = approach.end().robot.clone();
+        segments.push(approach);
         if !complete {
             return Propagation {
                 segments,
@@ -129,26 +124,22 @@ impl Primitive for Pickup {
             };
         }
         let t_at = robot.tool_pose(&q_at);
-        let lift = Translation3::from(Vec3::new(0.0, 0.0, g.lift));
-        let t_up = lift * t_at;
-        let n = cartesian::points(&t_at, &t_up, &g.cartesian);
-        let lifted = follow(ctx, &q_at, n, &g.cartesian, |s| {
-            cartesian::interpolate(&t_at, &t_up, s)
-        });
+        let t_up = Translation3::from(Vec3::new(0.0, 0.0, g.lift)) * t_at;
         // The object rises with the tool; IK meets each tool pose to within its tolerance.
-        let mut waypoints = vec![at(q_at, Some(obj))];
-        for (s, q) in lifted {
-            let up = ObjectPose::new(obj.x, obj.y, obj.z + s * g.lift, obj.yaw);
-            waypoints.push(at(q, Some(up)));
-        }
-        if waypoints.len() > 1 {
-            segments.push(Segment {
-                primitive: self.name.clone(),
-                kind: PrimitiveKind::Transfer,
-                contact: Contact::Hold { object: i },
-                waypoints,
-            });
-        }
+        let (lift, _) = straight_segment(
+            ctx,
+            &self.name,
+            Contact::Hold { object: i },
+            &q_at,
+            &t_at,
+            &t_up,
+            &g.cartesian,
+            |s, q| {
+                let up = ObjectPose::new(obj.x, obj.y, obj.z + s * g.lift, obj.yaw);
+                at(q, Some(up))
+            },
+        );
+        segments.extend(lift);
         Propagation {
             segments,
             reached: false,

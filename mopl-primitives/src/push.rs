@@ -13,7 +13,9 @@ use rand::RngExt;
 use serde::Deserialize;
 
 use crate::Transit;
-use crate::cartesian::{self, CartesianParams, follow, max_joint_delta, pose_goal};
+use crate::cartesian::{
+    self, CartesianParams, follow, max_joint_delta, pose_goal, straight_segment,
+};
 
 fn default_max_length() -> f64 {
     f64::INFINITY
@@ -286,22 +288,18 @@ impl Primitive for Push {
                 return Propagation::default();
             };
             segments.extend(self.transit.line_to(from, &q_pre));
-            let n = cartesian::points(&t_pre, &t_stand, &c);
-            let path = follow(ctx, &q_pre, n, &c, |s| {
-                cartesian::interpolate(&t_pre, &t_stand, s)
-            });
-            let complete = path.last().is_some_and(|(s, _)| *s >= 1.0);
-            let mut waypoints = vec![objects_at(q_pre)];
-            waypoints.extend(path.into_iter().map(|(_, q)| objects_at(q)));
-            let q_at = waypoints.last().expect("not empty").robot.clone();
-            if waypoints.len() > 1 {
-                segments.push(Segment {
-                    primitive: self.name.clone(),
-                    kind: PrimitiveKind::Transit,
-                    contact: Contact::Free,
-                    waypoints,
-                });
-            }
+            let (approach, complete) = straight_segment(
+                ctx,
+                &self.name,
+                Contact::Free,
+                &q_pre,
+                &t_pre,
+                &t_stand,
+                &c,
+                |_, q| objects_at(q),
+            );
+            let q_at = approach.as_ref().map_or(q_pre, |a| a.end().robot.clone());
+            segments.extend(approach);
             if !complete {
                 return Propagation {
                     segments,

@@ -8,7 +8,7 @@ use mopl_core::{
 };
 use serde::Deserialize;
 
-use crate::cartesian::{self, follow, max_joint_delta};
+use crate::cartesian::{self, follow, max_joint_delta, straight_segment};
 use crate::grasp::{GraspParams, grasp_of, held_object, tool_for};
 
 /// Parameters of [`TransferRigid`].
@@ -143,20 +143,17 @@ impl Primitive for TransferRigid {
             // Released: the tool backs off along its axis, the object left on the support.
             let t0 = robot.tool_pose(&last.robot);
             let t1 = GraspParams::retreat(&t0, g.approach);
-            let n = cartesian::points(&t0, &t1, &g.cartesian);
-            let back = follow(ctx, &last.robot, n, &g.cartesian, |s| {
-                cartesian::interpolate(&t0, &t1, s)
-            });
-            if !back.is_empty() {
-                let mut waypoints = vec![last.clone()];
-                waypoints.extend(back.into_iter().map(|(_, q)| config(q, target)));
-                segments.push(Segment {
-                    primitive: self.name.clone(),
-                    kind: PrimitiveKind::Transit,
-                    contact: Contact::Free,
-                    waypoints,
-                });
-            }
+            let (back, _) = straight_segment(
+                ctx,
+                &self.name,
+                Contact::Free,
+                &last.robot,
+                &t0,
+                &t1,
+                &g.cartesian,
+                |_, q| config(q, target),
+            );
+            segments.extend(back);
         }
         let reached = segments
             .last()
