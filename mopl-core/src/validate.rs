@@ -373,6 +373,7 @@ pub fn validate(
         links: vec![Iso3::identity(); problem.robot.links().len()],
         allowed: Vec::new(),
         supports: vec![false; problem.supports.len()],
+        held: None,
         checks: 0,
     };
     let mut buf = problem.start.clone();
@@ -435,6 +436,9 @@ struct Validator<'a> {
     allowed: Vec<(BodyId, BodyId)>,
     /// For a push: the supports that have held the object at every check point so far.
     supports: Vec<bool>,
+    /// The object held at the end of the previous segment and its grasp: a carry continued
+    /// over several segments keeps the grasp it was picked up with, so drift cannot add up.
+    held: Option<(usize, Iso3)>,
     checks: u64,
 }
 
@@ -517,6 +521,10 @@ impl Validator<'_> {
         if let Mode::Hold { object, .. } = &mode {
             self.hold_start(seg, *object).map_err(|k| (0.0, k))?;
         }
+        self.held = match &mode {
+            Mode::Hold { object, grasp } => Some((*object, *grasp)),
+            _ => None,
+        };
         for (k, w) in seg.waypoints.windows(2).enumerate() {
             let delta = w[0].max_delta(&w[1]);
             let steps = (delta / self.step).ceil();
@@ -607,7 +615,12 @@ impl Validator<'_> {
             }
             Contact::Hold { object } => Mode::Hold {
                 object,
-                grasp: p.robot.tool_pose(&start.robot).inverse() * start.objects[object].isometry(),
+                grasp: match self.held {
+                    Some((o, grasp)) if o == object => grasp,
+                    _ => {
+                        p.robot.tool_pose(&start.robot).inverse() * start.objects[object].isometry()
+                    }
+                },
             },
         }
     }
@@ -1239,6 +1252,32 @@ mod tests {
         assert_eq!((v.segment, v.t), (0, 0.0));
         assert!(
             matches!(&v.kind, ViolationKind::GraspOutOfReach { object, gap } if object == "can" && (gap - 0.6).abs() < 1e-9),
+            "{v}"
+        );
+    }
+
+    #[test]
+    fn drift_cannot_add_up_over_consecutive_carries() {
+        // Each carry lets the can slip 0.4 mm from the ball, under the 0.5 mm tolerance; the
+        // second one measured from the grasp at pickup slips 0.8 mm.
+        let start = transit(vec![cfg(-1.0, 0.0, 0.0, 0.0), cfg(-0.41, 0.0, 0.0, 0.0)]);
+        let first = hold(vec![
+            cfg(-0.41, 0.0, 0.0, 0.0),
+            cfg(-0.41, 0.0, 0.0004, 0.0),
+        ]);
+        let v = violation(vec![start.clone(), first.clone()]);
+        assert!(
+            matches!(v.kind, ViolationKind::GoalNotReached { .. }),
+            "{v}"
+        );
+        let second = hold(vec![
+            cfg(-0.41, 0.0, 0.0004, 0.0),
+            cfg(-0.41, 0.0, 0.0008, 0.0),
+        ]);
+        let v = violation(vec![start, first, second]);
+        assert_eq!(v.segment, 2);
+        assert!(
+            matches!(&v.kind, ViolationKind::GraspSlipped { offset, .. } if *offset > 5e-4),
             "{v}"
         );
     }
