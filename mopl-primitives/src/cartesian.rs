@@ -16,6 +16,12 @@ pub struct CartesianParams {
     /// switched branches or met a singularity; the motion stops there. It also bounds how far
     /// the straight joint-space pieces between IK points stray from the Cartesian path.
     pub max_joint_step: f64,
+    /// Largest distance (m, and rad of turn) by which the tool, moving along the straight
+    /// joint-space piece between two IK points, may stray from the Cartesian path at the
+    /// piece's middle; a step that strays further is halved. Near a singularity the joints
+    /// move fast and curve, so the joint step alone does not bound how far a held object
+    /// slips from the grasp between points.
+    pub max_deviation: f64,
 }
 
 impl Default for CartesianParams {
@@ -23,6 +29,7 @@ impl Default for CartesianParams {
         CartesianParams {
             step: 0.01,
             max_joint_step: 0.02,
+            max_deviation: 1e-4,
         }
     }
 }
@@ -30,7 +37,11 @@ impl Default for CartesianParams {
 impl CartesianParams {
     /// Checks that both values are finite and positive.
     pub fn check(&self) -> Result<(), String> {
-        for (n, v) in [("step", self.step), ("max_joint_step", self.max_joint_step)] {
+        for (n, v) in [
+            ("step", self.step),
+            ("max_joint_step", self.max_joint_step),
+            ("max_deviation", self.max_deviation),
+        ] {
             if !(v.is_finite() && v > 0.0) {
                 return Err(format!("{n} must be a finite number > 0, got {v}"));
             }
@@ -73,8 +84,9 @@ const MAX_HALVINGS: u32 = 5;
 
 /// Follows the tool poses `pose(s)` for s from 0 to 1 in at least `n` steps from the joint
 /// vector `q0` (whose tool pose is `pose(0)`); returns the pairs (s, solution) found, halving a
-/// step where the joints move too fast and stopping at the first IK failure or a jump that
-/// halving cannot remove (so the last s may be below 1).
+/// step where the joints move too fast or the joint-space piece strays from the path, and
+/// stopping at the first IK failure or a jump that halving cannot remove (so the last s may be
+/// below 1).
 pub fn follow(
     ctx: &mut PropagateCtx,
     q0: &[f64],
@@ -86,6 +98,8 @@ pub fn follow(
     let full = 1.0 / n as f64;
     let (mut s, mut ds, mut halvings) = (0.0_f64, full, 0);
     let mut guess = q0.to_vec();
+    let mut mid = q0.to_vec();
+    let robot = &*ctx.problem.robot;
     while s < 1.0 {
         let next = if s + ds > 1.0 - 1e-12 { 1.0 } else { s + ds };
         let last = out.last().map_or(q0, |(_, q)| q.as_slice());
@@ -100,7 +114,15 @@ pub fn follow(
         }
         let q = ctx
             .solve_ik_near(&pose_goal(&pose(next)), &guess)
-            .filter(|q| max_joint_delta(last, q) <= p.max_joint_step);
+            .filter(|q| max_joint_delta(last, q) <= p.max_joint_step)
+            .filter(|q| {
+                for ((m, a), b) in mid.iter_mut().zip(last).zip(q) {
+                    *m = 0.5 * (a + b);
+                }
+                let (at, want) = (robot.tool_pose(&mid), pose(0.5 * (s + next)));
+                let off = (at.translation.vector - want.translation.vector).norm();
+                off <= p.max_deviation && at.rotation.angle_to(&want.rotation) <= p.max_deviation
+            });
         match q {
             Some(q) => {
                 // A halved step stays halved: growing it again would fail and halve at every

@@ -1,6 +1,7 @@
 //! Laws of Cartesian path following on the bundled KUKA arm: every IK point lies on the straight
-//! tool path it follows, consecutive points never jump further than allowed, and the followed
-//! fraction only grows.
+//! tool path it follows, consecutive points never jump further than allowed, the joint-space
+//! piece between two points stays near the path at its middle, and the followed fraction only
+//! grows.
 
 use mopl_core::{Iso3, PropagateCtx, Rng};
 use mopl_primitives::CartesianParams;
@@ -21,7 +22,7 @@ proptest! {
         let b = build("kuka_table");
         let p = &b.problem;
         let robot = &*p.robot;
-        let params = CartesianParams { step: 0.02, max_joint_step: 0.04 };
+        let params = CartesianParams { step: 0.02, max_joint_step: 0.04, max_deviation: 1e-4 };
         let t0 = robot.tool_pose(&q);
         let t1: Iso3 = Translation3::new(d[0], d[1], d[2]) * t0;
         let mut rng = Rng::seed_from_u64(seed);
@@ -33,6 +34,10 @@ proptest! {
         for (s, qk) in &path {
             prop_assert!(*s > last_s && *s <= 1.0);
             prop_assert!(max_joint_delta(&last_q, qk) <= params.max_joint_step);
+            let mid: Vec<f64> = last_q.iter().zip(qk).map(|(a, b)| 0.5 * (a + b)).collect();
+            let (at, want) = (robot.tool_pose(&mid), interpolate(&t0, &t1, 0.5 * (last_s + s)));
+            prop_assert!((at.translation.vector - want.translation.vector).norm() <= params.max_deviation);
+            prop_assert!(at.rotation.angle_to(&want.rotation) <= params.max_deviation);
             prop_assert!(robot.within_limits(qk, 0.0));
             let want = interpolate(&t0, &t1, *s);
             let got = robot.tool_pose(qk);
