@@ -316,6 +316,7 @@ impl Primitive for Push {
         let n = cartesian::points(&t0, &t1, &c);
         let path = follow(ctx, &q_at, n, &c, |s| cartesian::interpolate(&t0, &t1, s));
         let mut waypoints = vec![objects_at(q_at.clone())];
+        let mut pushed_all = false;
         for (s, q) in path {
             if max_joint_delta(&q_at, &q) > self.params.max_joint_motion {
                 break;
@@ -332,14 +333,45 @@ impl Primitive for Push {
                 )
             };
             waypoints.push(w);
+            pushed_all = s >= 1.0;
         }
-        if waypoints.len() > 1 {
-            segments.push(Segment {
-                primitive: self.name.clone(),
-                kind: PrimitiveKind::Transfer,
-                contact: Contact::Push { object: i },
-                waypoints,
-            });
+        if waypoints.len() < 2 {
+            return Propagation {
+                segments,
+                reached: false,
+            };
+        }
+        let last = waypoints[waypoints.len() - 1].clone();
+        segments.push(Segment {
+            primitive: self.name.clone(),
+            kind: PrimitiveKind::Transfer,
+            contact: Contact::Push { object: i },
+            waypoints,
+        });
+        // The hand leaves the way it came: from right behind the object, a joint-space line
+        // to wherever the arm goes next would mostly sweep through the object or, in a
+        // cabinet, through its walls.
+        if pushed_all && (self.params.approach > 0.0 || self.params.approach_height > 0.0) {
+            let t_end = robot.tool_pose(&last.robot);
+            let back = Translation3::new(
+                -self.params.approach * dir.0,
+                -self.params.approach * dir.1,
+                self.params.approach_height,
+            );
+            let (retreat, _) = straight_segment(
+                ctx,
+                &self.name,
+                Contact::Free,
+                &last.robot,
+                &t_end,
+                &(back * t_end),
+                &c,
+                |_, q| Config {
+                    robot: q,
+                    objects: last.objects.clone(),
+                },
+            );
+            segments.extend(retreat);
         }
         let reached = segments
             .last()
