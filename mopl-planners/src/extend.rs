@@ -143,18 +143,11 @@ impl<'a> Checker<'a> {
     /// Is the straight motion from `a` to `b` free under `scope` (end points included)?
     pub fn line_free(&mut self, a: &Config, b: &Config, scope: &Scope) -> bool {
         let n = steps(a, b, self.problem.resolution);
-        // Most lines that collide do so well inside: a few discrete checks, coarse to fine
-        // (1/2, 1/4, 3/4, …), reject them before the continuous pass measures clearances.
+        // Most lines that collide do so well inside: a few discrete checks reject them before
+        // the continuous pass measures clearances.
         let mut c = a.clone();
-        let mut denom = 2;
-        while denom <= n.min(PROBES) {
-            for k in (1..denom).step_by(2) {
-                a.lerp_into(b, k as f64 / denom as f64, &mut c);
-                if !self.free_in(&c, scope) {
-                    return false;
-                }
-            }
-            denom *= 2;
+        if !self.probes_free(a, b, n, scope, &mut c) {
+            return false;
         }
         let cap = 2.0 * self.displacement(a, b, scope) / n as f64;
         let mut ca = self.clearance(a, scope, cap);
@@ -171,6 +164,47 @@ impl<'a> Checker<'a> {
             std::mem::swap(&mut prev, &mut c);
         }
         true
+    }
+
+    /// Discrete checks inside the line from `a` to `b` (`n` resolution steps long), coarse to
+    /// fine (1/2, 1/4, 3/4, …), at most [`PROBES`] of them; `c` is scratch space.
+    fn probes_free(
+        &mut self,
+        a: &Config,
+        b: &Config,
+        n: usize,
+        scope: &Scope,
+        c: &mut Config,
+    ) -> bool {
+        let mut denom = 2;
+        while denom <= n.min(PROBES) {
+            for k in (1..denom).step_by(2) {
+                a.lerp_into(b, k as f64 / denom as f64, c);
+                if !self.free_in(c, scope) {
+                    return false;
+                }
+            }
+            denom *= 2;
+        }
+        true
+    }
+
+    /// A quick screen of `segments`' motion, each segment under its contact's scope: its
+    /// waypoints and a few points of each piece between them are free. False means a
+    /// collision; true is no proof of freedom (the continuous check is that).
+    pub fn segments_pass_probes(&mut self, segments: &[Segment]) -> bool {
+        segments.iter().all(|s| {
+            let scope = self.scope(&s.contact);
+            let Some(first) = s.waypoints.first() else {
+                return true;
+            };
+            let mut c = first.clone();
+            self.free_in(first, &scope)
+                && s.waypoints.windows(2).all(|w| {
+                    let n = steps(&w[0], &w[1], self.problem.resolution);
+                    self.free_in(&w[1], &scope) && self.probes_free(&w[0], &w[1], n, &scope, &mut c)
+                })
+        })
     }
 }
 

@@ -238,14 +238,29 @@ impl<'a> Search<'a> {
                 )
             }
             Direction::Backward => {
-                let mut ctx = PropagateCtx::new(self.problem, &mut self.rng);
-                let plan = esp::plan(
-                    self.problem,
+                // A backward motion is of use only whole, so a primitive application seen to
+                // collide is dropped at once and the next useful primitive tried (a push may
+                // get in where a carry collides). Discrete probes screen each application;
+                // the continuous check of the whole motion follows once it reaches the vertex.
+                let Search {
+                    problem, rng, ext, ..
+                } = self;
+                let mut ctx = PropagateCtx::new(problem, rng);
+                let checker = &mut ext.checker;
+                let plan = esp::plan_checked(
+                    problem,
                     target,
                     &vertex,
                     false,
                     self.p.max_chain,
                     &mut ctx,
+                    &mut |segments| {
+                        if checker.segments_pass_probes(segments) {
+                            esp::Accepted::All
+                        } else {
+                            esp::Accepted::Nothing
+                        }
+                    },
                 );
                 self.stats.ik_s += ctx.ik_seconds;
                 // A backward motion that does not end at the vertex cannot join the tree.
