@@ -92,4 +92,7 @@ pub enum RobotError {
         /// Why it cannot be used.
         reason: String,
     },
+    /// A chain parameter out of its range.
+    #[error("{0}")]
+    BadParams(String),
 }

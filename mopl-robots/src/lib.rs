@@ -8,10 +8,12 @@
 
 pub mod error;
 pub mod ik;
+pub mod mesh;
 pub mod planar;
 pub mod serial;
 
 pub use error::RobotError;
 pub use ik::{ChainIk, DlsIk, DlsParams, Kinematics};
+pub use mesh::MeshParams;
 pub use planar::{PlanarBase, PlanarBaseParams};
 pub use serial::{SerialChain, SerialChainParams};

@@ -5,15 +5,17 @@
 //! Decisions worth knowing:
 //! - `continuous` joints are accepted with the limits [−π, π]: the planner works on bounded
 //!   intervals, and one turn covers every orientation (a motion across ±π takes the long way).
-//! - Collision geometry: box, cylinder, sphere, urdf-rs's capsule extension, and STL meshes, which
-//!   become the convex hull of their (scaled) vertices. `package://PKG/rest` and relative mesh
-//!   names resolve against `base_dir`, which plays the package's root. Other mesh formats (OBJ,
-//!   DAE) are refused with an error that names the link and the file.
+//! - Collision geometry: box, cylinder, sphere, urdf-rs's capsule extension, and STL and OBJ
+//!   meshes, which become the convex hull of their (scaled) vertices, or convex pieces where the
+//!   hull is too coarse (`mesh`, [`MeshParams`]). `package://PKG/rest` and relative mesh names
+//!   resolve against `base_dir`, which plays the package's root. Other mesh formats (DAE) are
+//!   refused with an error that names the link and the file.
 //! - Links off the root→tip path (side branches) are ignored.
 
 use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 
+use crate::mesh::{self, MeshParams};
 use mopl_core::robot::{IkGoal, InverseKinematics, JointLimit, Link, Robot};
 use mopl_core::{Iso3, Rng, Shape, Vec3};
 use nalgebra::{Matrix6xX, Quaternion, Translation3, UnitQuaternion};
@@ -59,6 +61,9 @@ pub struct SerialChainParams {
     /// Settings of the damped-least-squares inverse kinematics the chain offers.
     #[serde(default)]
     pub ik: DlsParams,
+    /// How collision meshes become convex shapes (one hull, or convex pieces).
+    #[serde(default)]
+    pub meshes: MeshParams,
 }
 
 fn default_skip() -> usize {
@@ -75,6 +80,7 @@ impl Default for SerialChainParams {
             base: ([0.0; 3], [0.0; 3]),
             self_collision_skip: default_skip(),
             ik: DlsParams::default(),
+            meshes: MeshParams::default(),
         }
     }
 }
@@ -226,13 +232,15 @@ fn positive(field: String, v: f64) -> Result<f64, RobotError> {
     }
 }
 
-fn shape_of(
+/// The collision shapes of one URDF geometry: one, or a mesh's convex pieces.
+fn shapes_of(
     link: &str,
     g: &urdf_rs::Geometry,
     base_dir: Option<&Path>,
-) -> Result<Shape, RobotError> {
+    meshes: &MeshParams,
+) -> Result<Vec<Shape>, RobotError> {
     let f = |what: &str| format!("link `{link}`: {what}");
-    Ok(match g {
+    Ok(vec![match g {
         urdf_rs::Geometry::Box { size } => Shape::Cuboid {
             half_extents: [
                 0.5 * positive(f("box size x"), size.0[0])?,
@@ -253,44 +261,19 @@ fn shape_of(
         },
         urdf_rs::Geometry::Mesh { filename, scale } => {
             let scale = scale.as_ref().map_or([1.0; 3], |s| s.0);
-            let points =
-                stl_points(&resolve_mesh(filename, base_dir), scale).map_err(|reason| {
-                    RobotError::Mesh {
-                        link: link.into(),
-                        file: filename.clone(),
-                        reason,
-                    }
-                })?;
-            Shape::Convex { points }
+            let m = mesh::load(&resolve_mesh(filename, base_dir), scale).map_err(|reason| {
+                RobotError::Mesh {
+                    link: link.into(),
+                    file: filename.clone(),
+                    reason,
+                }
+            })?;
+            return Ok(mesh::convex_pieces(&m, meshes)
+                .into_iter()
+                .map(|points| Shape::Convex { points })
+                .collect());
         }
-    })
-}
-
-/// The vertices of an STL mesh, scaled; the collision world takes their convex hull.
-fn stl_points(path: &Path, scale: [f64; 3]) -> Result<Vec<[f64; 3]>, String> {
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
-    if ext.as_deref() != Some("stl") {
-        return Err("unknown mesh format (only .stl is supported for now)".into());
-    }
-    let file = std::fs::File::open(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let mesh = stl_io::read_stl(&mut std::io::BufReader::new(file))
-        .map_err(|e| format!("{}: not a readable STL file: {e}", path.display()))?;
-    let points: Vec<[f64; 3]> = mesh
-        .vertices
-        .iter()
-        .map(|v| [0, 1, 2].map(|k| f64::from(v.0[k]) * scale[k]))
-        .collect();
-    if points.len() < 4 || points.iter().flatten().any(|v| !v.is_finite()) {
-        return Err(format!(
-            "{}: a convex hull needs at least 4 finite vertices, found {}",
-            path.display(),
-            points.len()
-        ));
-    }
-    Ok(points)
+    }])
 }
 
 impl SerialChain {
@@ -313,6 +296,7 @@ impl SerialChain {
         base_dir: Option<&Path>,
         params: SerialChainParams,
     ) -> Result<SerialChain, RobotError> {
+        params.meshes.check().map_err(RobotError::BadParams)?;
         check_joint_types(text)?;
         let urdf = urdf_rs::read_from_string(text).map_err(|e| RobotError::UrdfParse {
             reason: e.to_string(),
@@ -523,16 +507,13 @@ impl SerialChain {
         let mut links = Vec::with_capacity(chain_links.len());
         for &l in &chain_links {
             let ul = &urdf.links[l];
-            let shapes = ul
-                .collision
-                .iter()
-                .map(|c| {
-                    Ok((
-                        urdf_iso(&c.origin),
-                        shape_of(&ul.name, &c.geometry, base_dir)?,
-                    ))
-                })
-                .collect::<Result<Vec<_>, RobotError>>()?;
+            let mut shapes = Vec::with_capacity(ul.collision.len());
+            for c in &ul.collision {
+                let at = urdf_iso(&c.origin);
+                for shape in shapes_of(&ul.name, &c.geometry, base_dir, &params.meshes)? {
+                    shapes.push((at, shape));
+                }
+            }
             links.push(Link {
                 name: ul.name.clone(),
                 shapes,
@@ -1086,6 +1067,46 @@ mod tests {
         assert!(points.contains(&[0.0, 0.0, 2.0]));
         assert!(CollisionWorld::new(&r, &[], &[]).is_ok());
         assert!(matches!(e.unwrap_err(), RobotError::Mesh { .. }));
+    }
+
+    #[test]
+    fn obj_mesh_becomes_one_hull_or_convex_pieces() {
+        let dir = std::env::temp_dir().join(format!("mopl-serial-obj-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join("l.obj"), crate::mesh::tests::l_shape_obj()).unwrap();
+        let text = r#"<robot name="m"><link name="a"/><link name="b"><collision>
+            <geometry><mesh filename="l.obj" scale="0.1 0.1 0.1"/></geometry></collision></link>
+            <joint name="j" type="revolute"><parent link="a"/><child link="b"/>
+            <limit lower="-1" upper="1" velocity="1"/></joint></robot>"#;
+        let hull = SerialChain::from_urdf_str(text, Some(&dir), SerialChainParams::default());
+        let split = SerialChain::from_urdf_str(
+            text,
+            Some(&dir),
+            SerialChainParams {
+                meshes: MeshParams {
+                    decompose_above: 0.1,
+                    ..MeshParams::default()
+                },
+                ..SerialChainParams::default()
+            },
+        );
+        let bad = SerialChain::from_urdf_str(
+            text,
+            Some(&dir),
+            SerialChainParams {
+                meshes: MeshParams {
+                    decompose_above: 2.0,
+                    ..MeshParams::default()
+                },
+                ..SerialChainParams::default()
+            },
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+        assert_eq!(hull.unwrap().links()[1].shapes.len(), 1);
+        let split = split.unwrap();
+        assert!(split.links()[1].shapes.len() >= 2);
+        assert!(CollisionWorld::new(&split, &[], &[]).is_ok());
+        assert!(bad.unwrap_err().to_string().contains("decompose_above"));
     }
 
     fn within_limits(r: &SerialChain) -> impl Strategy<Value = Vec<f64>> + use<> {
