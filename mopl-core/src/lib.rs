@@ -7,6 +7,8 @@
 //! planner by implementing a trait here and registering a factory in `mopl-scenarios`.
 
 pub mod collision;
+#[cfg(feature = "testing")]
+pub mod conformance;
 pub mod error;
 pub mod goal;
 pub mod metric;
@@ -36,7 +38,9 @@ pub use space::{Config, ObjectPose, Sample, Space};
 pub use stats::{Outcome, OutcomeKind, PlanStats, Stopwatch};
 pub use termination::Termination;
 pub use trajectory::{Contact, Segment, Trajectory};
-pub use validate::{Report, ValidationOptions, Violation, ViolationKind, validate};
+pub use validate::{
+    Report, ValidationOptions, Violation, ViolationKind, validate, validate_motion,
+};
 
 /// The random generator every planner and plugin draws from: seeded, portable, reproducible.
 pub type Rng = rand_chacha::ChaCha8Rng;

@@ -40,6 +40,10 @@ pub struct ValidationOptions {
     /// waypoints; between two of them the joints move on a straight line, so the tool strays
     /// from the path by a second-order amount.
     pub grasp_tolerance: f64,
+    /// Whether to test collisions at all. True (the default) for plans; false checks only a
+    /// motion's own rules (limits, contact semantics, supports), for motions made in empty
+    /// space such as a primitive's output before a planner has checked it against obstacles.
+    pub check_collisions: bool,
 }
 
 impl Default for ValidationOptions {
@@ -50,6 +54,7 @@ impl Default for ValidationOptions {
             continuity_tolerance: 1e-9,
             line_tolerance: 1e-6,
             grasp_tolerance: 5e-4,
+            check_collisions: true,
         }
     }
 }
@@ -335,7 +340,8 @@ impl std::error::Error for Violation {}
 /// numbers; it starts where the previous segment ended (the first at `problem.start`); its kind
 /// matches its contact (Transit ⇔ Free) and the contact's object exists. Then, at check points
 /// spaced `problem.resolution / opts.refine` apart (both ends included): joint limits; no
-/// collision except between the tool links and the object in contact; the contact's semantics
+/// collision except between the tool links and the object in contact (unless
+/// `opts.check_collisions` is off); the contact's semantics
 /// (free: no object moves; push: the object slides on one support along the straight line from
 /// its start to its end position, never backwards, keeping height and yaw (within
 /// `problem.tolerance`, the problem's own "unchanged" tolerance), with a tool link
@@ -353,19 +359,61 @@ pub fn validate(
     plan: &Trajectory,
     opts: &ValidationOptions,
 ) -> Result<Report, Violation> {
+    let report = check_segments(problem, Some(&problem.start), &plan.segments, opts)?;
+    let last = plan
+        .segments
+        .last()
+        .expect("check_segments rejects an empty plan");
+    if !problem.goal.contains(last.end()) {
+        return Err(Violation {
+            segment: plan.segments.len() - 1,
+            primitive: last.primitive.clone(),
+            t: 1.0,
+            kind: ViolationKind::GoalNotReached {
+                what: goal_miss(problem, last.end()),
+            },
+        });
+    }
+    Ok(report)
+}
+
+/// Checks `segments` as a motion that starts wherever its first segment starts and may end
+/// anywhere: every rule of [`validate`] except that the first segment starts at
+/// `problem.start` and that the last one ends in the goal. For pieces of plans, such as one
+/// primitive application (with `opts.check_collisions` off when it was made in empty space).
+/// No segments at all is [`ViolationKind::EmptyPlan`].
+///
+/// # Panics
+///
+/// When `opts.refine` is not a finite number > 0.
+pub fn validate_motion(
+    problem: &Problem,
+    segments: &[Segment],
+    opts: &ValidationOptions,
+) -> Result<Report, Violation> {
+    check_segments(problem, None, segments, opts)
+}
+
+/// The segment rules of [`validate`]; the first segment must start at `from` when given.
+fn check_segments(
+    problem: &Problem,
+    from: Option<&Config>,
+    segments: &[Segment],
+    opts: &ValidationOptions,
+) -> Result<Report, Violation> {
     assert!(
         opts.refine.is_finite() && opts.refine > 0.0,
         "ValidationOptions::refine must be a finite number > 0, got {}",
         opts.refine
     );
-    let Some(last) = plan.segments.last() else {
+    if segments.is_empty() {
         return Err(Violation {
             segment: 0,
             primitive: String::new(),
             t: 0.0,
             kind: ViolationKind::EmptyPlan,
         });
-    };
+    }
     let mut v = Validator {
         problem,
         opts,
@@ -377,8 +425,8 @@ pub fn validate(
         checks: 0,
     };
     let mut buf = problem.start.clone();
-    let mut previous_end = &problem.start;
-    for (i, seg) in plan.segments.iter().enumerate() {
+    let mut previous_end = from;
+    for (i, seg) in segments.iter().enumerate() {
         v.segment(seg, previous_end, &mut buf)
             .map_err(|(t, kind)| Violation {
                 segment: i,
@@ -386,20 +434,10 @@ pub fn validate(
                 t,
                 kind,
             })?;
-        previous_end = seg.end();
-    }
-    if !problem.goal.contains(last.end()) {
-        return Err(Violation {
-            segment: plan.segments.len() - 1,
-            primitive: last.primitive.clone(),
-            t: 1.0,
-            kind: ViolationKind::GoalNotReached {
-                what: goal_miss(problem, last.end()),
-            },
-        });
+        previous_end = Some(seg.end());
     }
     Ok(Report {
-        segments: plan.segments.len(),
+        segments: segments.len(),
         checks: v.checks,
     })
 }
@@ -445,10 +483,12 @@ struct Validator<'a> {
 type Failure = (f64, ViolationKind);
 
 impl Validator<'_> {
+    /// Checks one segment; it must start at `previous_end` when given (a motion checked by
+    /// [`validate_motion`] starts wherever its first segment does).
     fn segment(
         &mut self,
         seg: &Segment,
-        previous_end: &Config,
+        previous_end: Option<&Config>,
         buf: &mut Config,
     ) -> Result<(), Failure> {
         let p = self.problem;
@@ -485,9 +525,11 @@ impl Validator<'_> {
             }
         }
         let start = seg.start();
-        let gap = previous_end.max_delta(start);
-        if gap > self.opts.continuity_tolerance {
-            return Err((0.0, ViolationKind::Discontinuity { gap }));
+        if let Some(previous_end) = previous_end {
+            let gap = previous_end.max_delta(start);
+            if gap > self.opts.continuity_tolerance {
+                return Err((0.0, ViolationKind::Discontinuity { gap }));
+            }
         }
         let consistent = matches!(
             (seg.kind, seg.contact),
@@ -645,7 +687,12 @@ impl Validator<'_> {
             moving_objects: None,
             allowed: &self.allowed,
         };
-        if let Some((a, b)) = p.world.first_contact(&self.links, &q.objects, scope) {
+        let contact = if self.opts.check_collisions {
+            p.world.first_contact(&self.links, &q.objects, scope)
+        } else {
+            None
+        };
+        if let Some((a, b)) = contact {
             return Err(ViolationKind::Collision {
                 a: p.world.name(a).to_owned(),
                 b: p.world.name(b).to_owned(),
@@ -1001,6 +1048,62 @@ mod tests {
         let text = v.to_string();
         assert!(text.starts_with("segment 0 (transit, t = 0.2"), "{text}");
         assert!(text.ends_with("`ball` collides with `wall`"), "{text}");
+    }
+
+    #[test]
+    fn collisions_are_skipped_only_when_asked() {
+        // Through the wall: a collision for a plan, a valid motion for a primitive's output in
+        // empty space, which `validate_motion` takes from anywhere to anywhere.
+        let through = vec![transit(vec![
+            cfg(-1.0, 0.0, 0.0, 0.0),
+            cfg(-1.0, 1.8, 0.0, 0.0),
+        ])];
+        let empty_space = ValidationOptions {
+            check_collisions: false,
+            ..ValidationOptions::default()
+        };
+        let p = problem();
+        let v = validate_motion(&p, &through, &ValidationOptions::default()).unwrap_err();
+        assert!(matches!(v.kind, ViolationKind::Collision { .. }), "{v}");
+        assert_eq!(
+            validate_motion(&p, &through, &empty_space)
+                .unwrap()
+                .segments,
+            1
+        );
+        // The goal still counts for a plan.
+        let plan = Trajectory { segments: through };
+        let v = validate(&p, &plan, &empty_space).unwrap_err();
+        assert!(
+            matches!(v.kind, ViolationKind::GoalNotReached { .. }),
+            "{v}"
+        );
+    }
+
+    #[test]
+    fn a_motion_starts_anywhere_but_must_be_continuous() {
+        let p = problem();
+        let opts = ValidationOptions::default();
+        let mut s = valid_segments();
+        s.remove(0);
+        assert_eq!(validate_motion(&p, &s, &opts).unwrap().segments, 2);
+        s[1].waypoints[0].robot[1] = 0.1;
+        let v = validate_motion(&p, &s, &opts).unwrap_err();
+        assert_eq!(v.segment, 1);
+        assert!(matches!(v.kind, ViolationKind::Discontinuity { .. }), "{v}");
+        let v = validate_motion(&p, &[], &opts).unwrap_err();
+        assert_eq!(v.kind, ViolationKind::EmptyPlan);
+        // Contact rules hold without collision checks: a push from afar loses contact.
+        let far = vec![push(vec![
+            cfg(-0.6, 0.0, 0.0, 0.0),
+            cfg(0.4, 0.0, 1.0, 0.0),
+        ])];
+        let no_collisions = ValidationOptions {
+            check_collisions: false,
+            ..opts
+        };
+        let v = validate_motion(&p, &far, &no_collisions).unwrap_err();
+        assert!(matches!(v.kind, ViolationKind::LostContact { .. }), "{v}");
     }
 
     #[test]

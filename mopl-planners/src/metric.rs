@@ -91,7 +91,9 @@ impl SummedMetric {
         if self.p.position_weight > 0.0 {
             d += self.p.position_weight * (ta.translation.vector - tb.translation.vector).norm();
         }
-        if self.p.orientation_weight > 0.0 {
+        // ⟨r, r⟩ of a unit quaternion may round to just below 1, so equal orientations are
+        // skipped: ρ must be 0 between identical configurations (the `Metric` contract).
+        if self.p.orientation_weight > 0.0 && ta.rotation != tb.rotation {
             let dot = ta.rotation.coords.dot(&tb.rotation.coords).abs().min(1.0);
             d += self.p.orientation_weight * (1.0 - dot);
         }
@@ -356,6 +358,37 @@ mod tests {
                 prop_assert!(beta * tool_gap <= dist + 1e-12);
             }
         }
+    }
+
+    #[test]
+    fn identical_configurations_are_at_zero_whatever_the_orientation() {
+        // A tool orientation of KUKA TABLE whose ⟨r, r⟩ rounds to just below 1.
+        let m = SummedMetric::new("summed", SummedMetricParams::default()).unwrap();
+        let a = Config {
+            robot: vec![0.3, -1.2],
+            objects: vec![],
+        };
+        let r = nalgebra::UnitQuaternion::new_unchecked(nalgebra::Quaternion::from(
+            nalgebra::Vector4::new(
+                0.9420814753825033,
+                0.04352008617351378,
+                -0.10150593479353541,
+                0.31667813477135753,
+            ),
+        ));
+        let t = Iso3::from_parts(Vec3::new(0.3, -1.2, 0.5).into(), r);
+        let dot = t.rotation.coords.dot(&t.rotation.coords);
+        assert!(dot < 1.0, "the case must exercise rounding, ⟨r, r⟩ = {dot}");
+        let q = Query {
+            sample: Sample::full(&a),
+            tool: Some(t),
+            direction: Direction::Forward,
+        };
+        let v = VertexView {
+            config: &a,
+            tool: &t,
+        };
+        assert_eq!(m.distance(v, &q), 0.0);
     }
 
     #[test]
