@@ -471,6 +471,32 @@ impl CollisionWorld {
         hit
     }
 
+    /// The first obstacle that object `i` at `pose` touches, if any; robot and other objects
+    /// are not considered. Not counted as a query: it serves checks of the problem, not search.
+    pub fn object_obstacle_contact(&self, i: usize, pose: &ObjectPose) -> Option<BodyId> {
+        let iso = pose.isometry();
+        let object = Placed {
+            id: BodyId::Object(i),
+            body: &self.objects[i],
+            pose: iso,
+            centre: iso * self.objects[i].centre,
+        };
+        self.obstacles
+            .iter()
+            .enumerate()
+            .find_map(|(o, (body, pose, centre))| {
+                let obstacle = Placed {
+                    id: BodyId::Obstacle(o),
+                    body,
+                    pose: *pose,
+                    centre: *centre,
+                };
+                let r = object.body.radius + body.radius;
+                ((object.centre - centre).norm_squared() <= r * r && bodies_hit(&object, &obstacle))
+                    .then_some(obstacle.id)
+            })
+    }
+
     /// `first_contact(..).is_none()`.
     pub fn is_free(&self, link_poses: &[Iso3], objects: &[ObjectPose], scope: CheckScope) -> bool {
         self.first_contact(link_poses, objects, scope).is_none()

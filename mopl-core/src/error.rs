@@ -43,6 +43,15 @@ pub enum CoreError {
         /// The two bodies in contact.
         between: String,
     },
+    /// A part of the problem that cannot work, named by its place in the problem's parts
+    /// (such as `objects[1].goal` or `supports[0]`), so a loader can point at it.
+    #[error("{message}")]
+    Part {
+        /// The part: a field path into [`ProblemParts`](crate::problem::ProblemParts).
+        path: String,
+        /// What is wrong.
+        message: String,
+    },
     /// Some other inconsistency, explained in words.
     #[error("{0}")]
     Invalid(String),

@@ -4,7 +4,7 @@
 use std::sync::Arc;
 
 use crate::collision::{CheckScope, CollisionWorld, Shape};
-use crate::goal::Goal;
+use crate::goal::{CoordGoal, Goal};
 use crate::primitive::Primitive;
 use crate::robot::Robot;
 use crate::space::{Config, ObjectPose, Space};
@@ -51,6 +51,13 @@ pub struct SamplingBox {
     pub min: [f64; 3],
     /// Upper corner.
     pub max: [f64; 3],
+}
+
+impl SamplingBox {
+    /// Is the point `p` inside the box (faces included)?
+    pub fn contains(&self, p: &[f64; 3]) -> bool {
+        (0..3).all(|k| p[k] >= self.min[k] && p[k] <= self.max[k])
+    }
 }
 
 /// Everything a planner needs to know about one task.
@@ -178,6 +185,8 @@ impl Problem {
                 between: format!("`{}` and `{}`", world.name(a), world.name(b)),
             });
         }
+        check_goals_reachable(&p, tolerance)?;
+        check_supports_usable(&p, &world)?;
         Ok(Problem {
             name: p.name,
             robot: p.robot,
@@ -215,4 +224,81 @@ impl Problem {
             .find(|p| p.name() == name)
             .map(|p| &**p)
     }
+}
+
+/// An object goal that fixes the position must lie where an object can be: on a support, or in
+/// the free-space box where it may be held. Anywhere else no plan can end.
+fn check_goals_reachable(p: &ProblemParts, tolerance: f64) -> Result<(), CoreError> {
+    for (i, (g, o)) in p.goal.objects.iter().zip(&p.objects).enumerate() {
+        let [
+            CoordGoal::Fixed(x),
+            CoordGoal::Fixed(y),
+            CoordGoal::Fixed(z),
+            _,
+        ] = g.coords
+        else {
+            continue;
+        };
+        let at = ObjectPose::new(x, y, z, 0.0);
+        let held = p.sampling_box.is_some_and(|b| b.contains(&[x, y, z]));
+        if !held && !p.supports.iter().any(|s| s.holds(&at, tolerance)) {
+            return Err(CoreError::Part {
+                path: format!("objects[{i}].goal"),
+                message: format!(
+                    "the goal of object `{}` at ({x}, {y}, {z}) lies on no support surface{}: \
+                     no plan can leave it there",
+                    o.name,
+                    if p.sampling_box.is_some() {
+                        " and outside the sampling box"
+                    } else {
+                        ""
+                    }
+                ),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Points per side of the grid on which a support is probed for room.
+const SUPPORT_PROBES: usize = 9;
+
+/// Every support must have room for some object: a support whose every point puts every object
+/// inside an obstacle is a mistake in the description (a region drawn on the wrong table).
+fn check_supports_usable(p: &ProblemParts, world: &CollisionWorld) -> Result<(), CoreError> {
+    if p.objects.is_empty() {
+        return Ok(());
+    }
+    let at =
+        |(lo, hi): (f64, f64), k: usize| lo + (hi - lo) * k as f64 / (SUPPORT_PROBES - 1) as f64;
+    for (si, s) in p.supports.iter().enumerate() {
+        let mut blocker = None;
+        let room = (0..SUPPORT_PROBES).any(|a| {
+            (0..SUPPORT_PROBES).any(|b| {
+                (0..p.objects.len()).any(|i| {
+                    let yaw = p.start.objects[i].yaw;
+                    let pose = ObjectPose::new(at(s.x, a), at(s.y, b), s.z, yaw);
+                    match world.object_obstacle_contact(i, &pose) {
+                        None => true,
+                        Some(o) => {
+                            blocker.get_or_insert(o);
+                            false
+                        }
+                    }
+                })
+            })
+        });
+        if !room {
+            let by = blocker.map_or(String::new(), |o| format!(" (`{}`)", world.name(o)));
+            return Err(CoreError::Part {
+                path: format!("supports[{si}]"),
+                message: format!(
+                    "no object can rest on support `{}`: at every point of it every object \
+                     lies inside an obstacle{by}",
+                    s.name
+                ),
+            });
+        }
+    }
+    Ok(())
 }

@@ -17,7 +17,7 @@ pub enum RobotError {
         max: f64,
     },
     /// A size that must be positive is not.
-    #[error("`{field}` must be a finite number > 0, got {value}")]
+    #[error("{field} must be a finite number > 0, got {value}")]
     NotPositive {
         /// The field.
         field: String,
@@ -91,6 +91,30 @@ pub enum RobotError {
         file: String,
         /// Why it cannot be used.
         reason: String,
+    },
+    /// The URDF defines two links, or two joints, of one name.
+    #[error("the URDF defines {what} `{name}` twice")]
+    Duplicate {
+        /// `link` or `joint`.
+        what: &'static str,
+        /// The name.
+        name: String,
+    },
+    /// The chain has no joint that moves: there is nothing to plan for.
+    #[error("the chain from `{root}` to `{tip}` has no moving joint: nothing to plan for")]
+    NoMovingJoint {
+        /// The root link.
+        root: String,
+        /// The tip link.
+        tip: String,
+    },
+    /// What is wrong with the robot description in a file.
+    #[error("{}: {source}", path.display())]
+    InFile {
+        /// The file.
+        path: std::path::PathBuf,
+        /// What is wrong with it.
+        source: Box<RobotError>,
     },
     /// A chain parameter out of its range.
     #[error("{0}")]

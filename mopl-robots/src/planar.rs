@@ -55,15 +55,15 @@ impl PlanarBase {
             push("yaw", yaw)?;
         }
         if !p.z.is_finite() {
-            return Err(RobotError::NotPositive {
-                field: "z".into(),
-                value: p.z,
-            });
+            return Err(RobotError::BadParams(format!(
+                "`z` must be a finite number, got {}",
+                p.z
+            )));
         }
         let r = p.body.bounding_radius();
         if !(r.is_finite() && r > 0.0) {
             return Err(RobotError::NotPositive {
-                field: "body".into(),
+                field: "the bounding radius of `body`".into(),
                 value: r,
             });
         }

@@ -286,7 +286,10 @@ impl SerialChain {
             path: path.to_path_buf(),
             reason: e.to_string(),
         })?;
-        SerialChain::from_urdf_str(&text, path.parent(), params)
+        SerialChain::from_urdf_str(&text, path.parent(), params).map_err(|e| RobotError::InFile {
+            path: path.to_path_buf(),
+            source: Box::new(e),
+        })
     }
 
     /// Builds the chain from URDF text; `base_dir` is where relative and `package://` mesh names
@@ -301,6 +304,27 @@ impl SerialChain {
         let urdf = urdf_rs::read_from_string(text).map_err(|e| RobotError::UrdfParse {
             reason: e.to_string(),
         })?;
+        for (what, names) in [
+            (
+                "link",
+                urdf.links
+                    .iter()
+                    .map(|l| l.name.as_str())
+                    .collect::<Vec<_>>(),
+            ),
+            (
+                "joint",
+                urdf.joints.iter().map(|j| j.name.as_str()).collect(),
+            ),
+        ] {
+            let mut seen = HashSet::new();
+            if let Some(name) = names.into_iter().find(|n| !seen.insert(*n)) {
+                return Err(RobotError::Duplicate {
+                    what,
+                    name: name.into(),
+                });
+            }
+        }
         let link_of: HashMap<&str, usize> = urdf
             .links
             .iter()
@@ -504,6 +528,14 @@ impl SerialChain {
             chain_links.push(link_of[j.child.link.as_str()]);
         }
 
+        if dof_joint.is_empty() {
+            return Err(RobotError::NoMovingJoint {
+                root: root_name,
+                tip: urdf.links[*chain_links.last().expect("the root")]
+                    .name
+                    .clone(),
+            });
+        }
         let mut links = Vec::with_capacity(chain_links.len());
         for &l in &chain_links {
             let ul = &urdf.links[l];

@@ -552,6 +552,7 @@ impl Builder<'_> {
         let names = |n: &String| text.contains(&format!("`{n}`"));
         let object = spec.objects.iter().position(|o| names(&o.name));
         let path = match (&e, object) {
+            (CoreError::Part { path, .. }, _) => path.clone(),
             (CoreError::StartInCollision { .. }, _) if links.iter().any(names) => "start".into(),
             (_, Some(i)) => format!("objects[{i}].start"),
             (CoreError::NotPositive { what, .. }, None) if what == "resolution" => {

@@ -23,6 +23,31 @@ struct Args {
     command: Command,
 }
 
+/// What one run may spend.
+#[derive(Debug, clap::Args)]
+struct LimitArgs {
+    /// Time budget per run (s); the scenario's own when absent.
+    #[arg(long, value_name = "S")]
+    timeout: Option<f64>,
+    /// Stop a run without a plan after this many iterations.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    max_iterations: Option<u64>,
+    /// Stop a run without a plan when its trees hold this many vertices (bounds memory).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..),
+          default_value_t = cli::commands::MAX_VERTICES)]
+    max_vertices: u64,
+}
+
+impl LimitArgs {
+    fn limits(&self) -> cli::commands::Limits {
+        cli::commands::Limits {
+            timeout: self.timeout,
+            max_iterations: self.max_iterations,
+            max_vertices: Some(self.max_vertices),
+        }
+    }
+}
+
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Lists the bundled scenarios, one per line.
@@ -34,9 +59,8 @@ enum Command {
         /// Seed of the run's random generator.
         #[arg(long, default_value_t = 1)]
         seed: u64,
-        /// Time budget (s); the scenario's own when absent.
-        #[arg(long, value_name = "S")]
-        timeout: Option<f64>,
+        #[command(flatten)]
+        limits: LimitArgs,
         /// Write the plan to this file (JSON).
         #[arg(long, value_name = "PLAN.json")]
         out: Option<PathBuf>,
@@ -58,9 +82,8 @@ enum Command {
         /// Number of runs (seeds seed0 .. seed0 + runs - 1).
         #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
         runs: u64,
-        /// Time budget per run (s); the scenario's own when absent.
-        #[arg(long, value_name = "S")]
-        timeout: Option<f64>,
+        #[command(flatten)]
+        limits: LimitArgs,
         /// First seed.
         #[arg(long, default_value_t = 1)]
         seed0: u64,
@@ -83,13 +106,13 @@ fn main() -> ExitCode {
         Command::Plan {
             scenario,
             seed,
-            timeout,
+            limits,
             out,
             svg,
         } => cli::commands::plan(&cli::commands::PlanArgs {
             scenario,
             seed,
-            timeout,
+            limits: limits.limits(),
             out,
             svg,
         }),
@@ -97,7 +120,7 @@ fn main() -> ExitCode {
         Command::Bench {
             scenario,
             runs,
-            timeout,
+            limits,
             seed0,
             threads,
             json,
@@ -105,7 +128,7 @@ fn main() -> ExitCode {
         } => cli::bench::bench(&cli::bench::BenchArgs {
             scenario,
             runs,
-            timeout,
+            limits: limits.limits(),
             seed0,
             threads: threads.map(|t| t as usize),
             json,

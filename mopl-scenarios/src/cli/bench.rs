@@ -11,7 +11,7 @@ use mopl_core::validate::{ValidationOptions, validate};
 use mopl_core::{OutcomeKind, PlanStats};
 use rayon::prelude::*;
 
-use super::commands::{Failure, Loaded, run, time_budget};
+use super::commands::{Failure, Limits, Loaded, run};
 use super::planfile::PlanFile;
 use super::report::{BenchReport, summaries, table};
 
@@ -21,8 +21,8 @@ pub struct BenchArgs {
     pub scenario: String,
     /// Number of runs.
     pub runs: u64,
-    /// Time budget per run (s).
-    pub timeout: Option<f64>,
+    /// Time, iteration and vertex limits per run.
+    pub limits: Limits,
     /// First seed.
     pub seed0: u64,
     /// Worker threads; all cores when `None`.
@@ -55,7 +55,7 @@ impl RunResult {
 pub fn bench(a: &BenchArgs) -> Result<ExitCode, Failure> {
     let loaded = Loaded::new(&a.scenario)?;
     let first = loaded.build()?;
-    let timeout = time_budget(a.timeout, &first)?;
+    let budget = a.limits.budget(&first)?;
     let planner = first.planner.name().to_owned();
     drop(first);
     let threads = a
@@ -89,7 +89,7 @@ pub fn bench(a: &BenchArgs) -> Result<ExitCode, Failure> {
     let one = |seed: u64| -> Result<RunResult, Failure> {
         // A fresh build per run: the collision counters belong to one problem.
         let built = loaded.build()?;
-        let outcome = run(&built, timeout, seed);
+        let outcome = run(&built, &budget, seed);
         let mut violation = None;
         if let Some(t) = &outcome.trajectory {
             if let Some(dir) = &a.plans {
@@ -152,7 +152,7 @@ pub fn bench(a: &BenchArgs) -> Result<ExitCode, Failure> {
         solved: solved.len(),
         success_rate: solved.len() as f64 / results.len() as f64,
         invalid,
-        timeout_s: timeout.as_secs_f64(),
+        timeout_s: budget.timeout.as_secs_f64(),
         threads,
         seed0: a.seed0,
         stats: summaries(&solved),

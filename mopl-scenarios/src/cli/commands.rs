@@ -17,7 +17,7 @@ use super::svg;
 pub type Failure = String;
 
 /// The vertex cap of every run: it bounds memory on long runs, far above what a run reaches.
-const MAX_VERTICES: u64 = 5_000_000;
+pub const MAX_VERTICES: u64 = 5_000_000;
 
 /// `mopl list`.
 pub fn list() -> Result<ExitCode, Failure> {
@@ -59,41 +59,77 @@ impl Loaded {
     }
 }
 
-/// The time budget: `--timeout` when given (finite and > 0), else the scenario's.
-pub fn time_budget(arg: Option<f64>, built: &Built) -> Result<Duration, Failure> {
-    match arg {
-        None => Ok(built.timeout),
-        Some(s) if s.is_finite() && s > 0.0 => {
-            Duration::try_from_secs_f64(s).map_err(|e| format!("--timeout {s}: {e}"))
-        }
-        Some(s) => Err(format!(
-            "--timeout must be a number of seconds > 0, got {s}"
-        )),
+/// What one run may spend: time, and optionally iterations and tree vertices.
+#[derive(Debug, Clone, Copy)]
+pub struct Budget {
+    /// Wall-clock time.
+    pub timeout: Duration,
+    /// Iterations of the planner's loop, when capped.
+    pub max_iterations: Option<u64>,
+    /// Vertices of the search trees: a run stops there, which bounds its memory.
+    pub max_vertices: u64,
+}
+
+/// The budget limits as given on the command line (`--timeout`, `--max-iterations`,
+/// `--max-vertices`).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Limits {
+    /// Seconds; the scenario's own when absent.
+    pub timeout: Option<f64>,
+    /// Iteration cap; none when absent.
+    pub max_iterations: Option<u64>,
+    /// Vertex cap; [`MAX_VERTICES`] when absent.
+    pub max_vertices: Option<u64>,
+}
+
+impl Limits {
+    /// The budget of runs of `built`: `--timeout` when given (finite and > 0), else the
+    /// scenario's; the caps as given.
+    pub fn budget(&self, built: &Built) -> Result<Budget, Failure> {
+        let timeout = match self.timeout {
+            None => built.timeout,
+            Some(s) if s.is_finite() && s > 0.0 => {
+                Duration::try_from_secs_f64(s).map_err(|e| format!("--timeout {s}: {e}"))?
+            }
+            Some(s) => {
+                return Err(format!(
+                    "--timeout must be a number of seconds > 0, got {s}"
+                ));
+            }
+        };
+        Ok(Budget {
+            timeout,
+            max_iterations: self.max_iterations,
+            max_vertices: self.max_vertices.unwrap_or(MAX_VERTICES),
+        })
     }
 }
 
-/// One planning run of `built` with `seed`.
-pub fn run(built: &Built, timeout: Duration, seed: u64) -> Outcome {
+/// One planning run of `built` with `seed` within `budget`.
+pub fn run(built: &Built, budget: &Budget, seed: u64) -> Outcome {
     built.planner.plan(&PlanContext {
         problem: &built.problem,
         sampler: &*built.sampler,
         metric: &*built.metric,
         termination: Termination {
-            time_limit: Some(timeout),
-            max_iterations: None,
-            max_vertices: Some(MAX_VERTICES),
+            time_limit: Some(budget.timeout),
+            max_iterations: budget.max_iterations,
+            max_vertices: Some(budget.max_vertices),
         },
         seed,
     })
 }
 
 /// Why a run ended, in words.
-pub fn describe(kind: OutcomeKind, timeout: Duration) -> String {
+pub fn describe(kind: OutcomeKind, budget: &Budget) -> String {
     match kind {
         OutcomeKind::Solved => "solved".into(),
-        OutcomeKind::TimedOut => format!("no plan within {} s", timeout.as_secs_f64()),
-        OutcomeKind::IterationLimit => "no plan within the iteration cap".into(),
-        OutcomeKind::VertexLimit => format!("no plan within {MAX_VERTICES} vertices"),
+        OutcomeKind::TimedOut => format!("no plan within {} s", budget.timeout.as_secs_f64()),
+        OutcomeKind::IterationLimit => format!(
+            "no plan within {} iterations",
+            budget.max_iterations.unwrap_or_default()
+        ),
+        OutcomeKind::VertexLimit => format!("no plan within {} vertices", budget.max_vertices),
     }
 }
 
@@ -120,8 +156,8 @@ pub struct PlanArgs {
     pub scenario: String,
     /// Seed.
     pub seed: u64,
-    /// Time budget (s).
-    pub timeout: Option<f64>,
+    /// Time, iteration and vertex limits.
+    pub limits: Limits,
     /// Plan file to write.
     pub out: Option<PathBuf>,
     /// Picture to write.
@@ -132,13 +168,13 @@ pub struct PlanArgs {
 pub fn plan(a: &PlanArgs) -> Result<ExitCode, Failure> {
     let loaded = Loaded::new(&a.scenario)?;
     let built = loaded.build()?;
-    let timeout = time_budget(a.timeout, &built)?;
-    let outcome = run(&built, timeout, a.seed);
+    let budget = a.limits.budget(&built)?;
+    let outcome = run(&built, &budget, a.seed);
     let planner = built.planner.name();
     say!(
         "{}: {} (planner {planner}, seed {})",
         loaded.name(),
-        describe(outcome.kind, timeout),
+        describe(outcome.kind, &budget),
         a.seed
     );
     say!("{}", summary(&outcome.stats, outcome.solved()));

@@ -1,0 +1,1 @@
+Bad input: this file is not XML at all. <robot name="x"
