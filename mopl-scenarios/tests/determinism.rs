@@ -1,5 +1,5 @@
 //! Determinism through the `mopl` program: `bench` writes byte-identical plan files whatever
-//! its thread count, `plan --out` writes the same file as `bench` for that seed, and every file
+//! its thread count (for the mobile base and for the arm, whose runs go through IK), `plan --out` writes the same file as `bench` for that seed, and every file
 //! passes `mopl validate`. (In-process determinism is tested in the workspace's tests/ package.)
 
 use std::path::{Path, PathBuf};
@@ -62,14 +62,14 @@ fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
     v
 }
 
-fn bench(plans: &Path, threads: &str) {
+fn bench(scenario: &str, seeds: (u64, u64), plans: &Path, threads: &str) {
     let o = mopl(&[
         "bench",
-        "mobile_blocked",
+        scenario,
         "--runs",
-        &RUNS.to_string(),
+        &seeds.1.to_string(),
         "--seed0",
-        &SEED0.to_string(),
+        &seeds.0.to_string(),
         "--threads",
         threads,
         "--timeout",
@@ -80,15 +80,16 @@ fn bench(plans: &Path, threads: &str) {
     assert_eq!(o.status.code(), Some(0), "{}", describe(&o));
 }
 
-#[test]
-fn bench_plans_are_byte_identical_over_thread_counts() {
-    let tmp = TempDir::new("bench");
+/// Benches `scenario` for `runs` seeds from `seed0` with 1 and with 2 threads: every run
+/// solves, the plan files are byte-identical, and each one validates.
+fn identical_over_thread_counts(scenario: &str, seed0: u64, runs: u64) {
+    let tmp = TempDir::new(&format!("bench-{scenario}"));
     let (one, two) = (tmp.0.join("threads-1"), tmp.0.join("threads-2"));
-    bench(&one, "1");
-    bench(&two, "2");
+    bench(scenario, (seed0, runs), &one, "1");
+    bench(scenario, (seed0, runs), &two, "2");
 
     let (a, b) = (files(&one), files(&two));
-    let names: Vec<String> = (SEED0..SEED0 + RUNS)
+    let names: Vec<String> = (seed0..seed0 + runs)
         .map(|s| format!("seed-{s}.json"))
         .collect();
     let found: Vec<&String> = a.iter().map(|(n, _)| n).collect();
@@ -99,7 +100,7 @@ fn bench_plans_are_byte_identical_over_thread_counts() {
     );
     for ((name, x), (name2, y)) in a.iter().zip(&b) {
         assert_eq!(name, name2);
-        assert!(x == y, "{name} differs between 1 and 2 threads");
+        assert!(x == y, "{scenario} {name} differs between 1 and 2 threads");
     }
     // The files carry their seed, so they differ from each other: the runs are not one run
     // copied.
@@ -107,9 +108,20 @@ fn bench_plans_are_byte_identical_over_thread_counts() {
 
     for name in &names {
         let p = one.join(name);
-        let o = mopl(&["validate", "mobile_blocked", p.to_str().unwrap()]);
+        let o = mopl(&["validate", scenario, p.to_str().unwrap()]);
         assert_eq!(o.status.code(), Some(0), "{name}: {}", describe(&o));
     }
+}
+
+#[test]
+fn bench_plans_are_byte_identical_over_thread_counts() {
+    identical_over_thread_counts("mobile_blocked", SEED0, RUNS);
+}
+
+#[test]
+fn arm_bench_plans_are_byte_identical_over_thread_counts() {
+    // Two seeds that solve kuka_table in about a second each in the dev profile.
+    identical_over_thread_counts("kuka_table", 1, 2);
 }
 
 #[test]
