@@ -1,12 +1,9 @@
 //! Planner limits, end to end: on an unsolvable scenario (tests/data/enclosed_goal.ron, the
-//! robot's goal walled in) every run ends at its budget — time, iterations or vertices — with
-//! "no plan" and exit status 1, not 2 (bad input), and the time limit is kept to within 50 ms.
+//! robot's goal walled in) every run of `mopl` ends at its budget — time, iterations or
+//! vertices — with "no plan" and exit status 1, not 2 (bad input). (How closely the planner
+//! keeps its time limit is tested alone, in time_limit.rs.)
 
 use std::process::{Command, Output};
-use std::time::{Duration, Instant};
-
-use mopl_core::{OutcomeKind, PlanContext, Termination};
-use mopl_scenarios::{Registry, load};
 
 const ENCLOSED: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/enclosed_goal.ron");
 
@@ -25,35 +22,6 @@ fn figure(stdout: &str, name: &str) -> f64 {
         .and_then(|rest| rest.split_whitespace().next())
         .and_then(|v| v.parse().ok())
         .unwrap_or_else(|| panic!("no `{name}` in:\n{stdout}"))
-}
-
-#[test]
-fn an_unsolvable_scenario_ends_at_the_time_limit_within_50_ms() {
-    let built = load(ENCLOSED)
-        .and_then(|s| s.build(&Registry::with_defaults()))
-        .expect("the scenario is valid");
-    let limit = Duration::from_millis(300);
-    for seed in 1..=3 {
-        let started = Instant::now();
-        let outcome = built.planner.plan(&PlanContext {
-            problem: &built.problem,
-            sampler: &*built.sampler,
-            metric: &*built.metric,
-            termination: Termination {
-                time_limit: Some(limit),
-                max_iterations: None,
-                max_vertices: None,
-            },
-            seed,
-        });
-        let took = started.elapsed();
-        assert_eq!(outcome.kind, OutcomeKind::TimedOut, "seed {seed}");
-        assert!(outcome.trajectory.is_none());
-        assert!(
-            took <= limit + Duration::from_millis(50),
-            "seed {seed}: returned after {took:?}"
-        );
-    }
 }
 
 #[test]
