@@ -18,6 +18,7 @@
 
 pub mod bundled;
 pub mod error;
+pub mod generate;
 pub mod registry;
 pub mod spec;
 

@@ -1,5 +1,5 @@
 //! The `mopl` program: list the bundled scenarios, plan one, validate a plan file, benchmark a
-//! scenario over many seeds.
+//! scenario over many seeds, generate scenes for the scaling study.
 //!
 //! Exit codes: 0 success (a plan found, a plan valid, a benchmark run), 1 no plan or an invalid
 //! plan, 2 bad input (arguments, scenario or plan files).
@@ -49,6 +49,25 @@ impl LimitArgs {
 }
 
 #[derive(Debug, Subcommand)]
+enum ReportKind {
+    /// Table I of the MOPL paper: the paper's figures beside ours, one table per report.
+    Table1 {
+        /// Reports of scenarios that Table I has.
+        #[arg(required = true)]
+        reports: Vec<PathBuf>,
+    },
+    /// Success rate and time against the number of objects, and their chart.
+    Scaling {
+        /// Reports of scenes that differ in their number of objects.
+        #[arg(required = true)]
+        reports: Vec<PathBuf>,
+        /// Where the chart goes.
+        #[arg(long, value_name = "CHART.svg")]
+        svg: PathBuf,
+    },
+}
+
+#[derive(Debug, Subcommand)]
 enum Command {
     /// Lists the bundled scenarios, one per line.
     List,
@@ -74,6 +93,22 @@ enum Command {
         scenario: String,
         /// The plan file, as `mopl plan --out` writes it.
         plan: PathBuf,
+    },
+    /// Writes a generated scenario: MOBILE BLOCKED with a given number of objects.
+    Generate {
+        /// The family of scenes; `mobile_blocked` is the one there is.
+        family: String,
+        /// Movable objects in the scene (1 to 8).
+        #[arg(long)]
+        objects: usize,
+        /// Write the scenario to this file instead of printing it.
+        #[arg(long, value_name = "SCENARIO.ron")]
+        out: Option<PathBuf>,
+    },
+    /// Turns `mopl bench --json` reports into BENCHMARKS.md sections (Markdown on stdout).
+    Report {
+        #[command(subcommand)]
+        report: ReportKind,
     },
     /// Runs many seeds in parallel and prints Table-I figures over the solved runs.
     Bench {
@@ -117,6 +152,23 @@ fn main() -> ExitCode {
             svg,
         }),
         Command::Validate { scenario, plan } => cli::commands::validate(&scenario, &plan),
+        Command::Report { report } => match report {
+            ReportKind::Table1 { reports } => cli::benchmarks::table1(&reports).map(|md| {
+                print!("{md}");
+                ExitCode::SUCCESS
+            }),
+            ReportKind::Scaling { reports, svg } => {
+                cli::benchmarks::scaling(&reports, &svg).map(|md| {
+                    print!("{md}");
+                    ExitCode::SUCCESS
+                })
+            }
+        },
+        Command::Generate {
+            family,
+            objects,
+            out,
+        } => cli::commands::generate(&family, objects, out.as_deref()),
         Command::Bench {
             scenario,
             runs,

@@ -136,3 +136,53 @@ fn a_planned_path_is_valid() {
     assert!(stdout(&o).starts_with("valid: "), "{}", stdout(&o));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn generated_scenes_plan_and_reports_are_written() {
+    let d = temp_dir("generate");
+    let mut reports = Vec::new();
+    for n in ["2", "3"] {
+        let scene = d.join(format!("mb{n}.ron"));
+        let o = mopl(&[
+            "generate",
+            "mobile_blocked",
+            "--objects",
+            n,
+            "--out",
+            scene.to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        let json = d.join(format!("mb{n}.json"));
+        let o = mopl(&[
+            "bench",
+            scene.to_str().unwrap(),
+            "--runs",
+            "2",
+            "--json",
+            json.to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        reports.push(json);
+    }
+    let svg = d.join("scaling.svg");
+    let mut args = vec!["report", "scaling", "--svg", svg.to_str().unwrap()];
+    args.extend(reports.iter().map(|p| p.to_str().unwrap()));
+    let o = mopl(&args);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let md = stdout(&o);
+    assert!(md.contains("| 2 | 2 | 100.0 % (2) |"), "{md}");
+    assert!(md.contains("| 3 | 2 |"), "{md}");
+    assert!(std::fs::read_to_string(&svg).unwrap().starts_with("<svg"));
+    // Table I knows the four paper scenarios, not generated ones: a clear refusal.
+    let o = mopl(&["report", "table1", reports[0].to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("Table I has no scenario `mobile_blocked_n2`"),
+        "{}",
+        stderr(&o)
+    );
+    let o = mopl(&["generate", "mobile_blocked", "--objects", "9"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("1 to 8 objects"), "{}", stderr(&o));
+    std::fs::remove_dir_all(&d).unwrap();
+}

@@ -57,6 +57,7 @@ pub fn bench(a: &BenchArgs) -> Result<ExitCode, Failure> {
     let first = loaded.build()?;
     let budget = a.limits.budget(&first)?;
     let planner = first.planner.name().to_owned();
+    let objects = first.problem.objects.len();
     drop(first);
     let threads = a
         .threads
@@ -147,6 +148,7 @@ pub fn bench(a: &BenchArgs) -> Result<ExitCode, Failure> {
         .collect();
     let report = BenchReport {
         scenario: loaded.name().to_owned(),
+        objects,
         planner,
         runs: results.len(),
         solved: solved.len(),

@@ -230,3 +230,21 @@ pub fn validate(scenario: &str, plan_path: &Path) -> Result<ExitCode, Failure> {
         }
     }
 }
+
+/// `mopl generate FAMILY --objects N`: the scenario text, printed or written to `out`.
+pub fn generate(family: &str, objects: usize, out: Option<&Path>) -> Result<ExitCode, Failure> {
+    let text = match family {
+        "mobile_blocked" => mopl_scenarios::generate::mobile_blocked(objects)?,
+        other => {
+            return Err(format!(
+                "unknown scene family `{other}`, expected `mobile_blocked`"
+            ));
+        }
+    };
+    match out {
+        Some(path) => std::fs::write(path, text)
+            .map_err(|e| format!("{}: cannot write the scenario: {e}", path.display()))?,
+        None => print!("{text}"),
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -2,6 +2,8 @@
 //! the subcommands that use them.
 
 pub mod bench;
+pub mod benchmarks;
+pub mod chart;
 pub mod commands;
 pub mod footprint;
 pub mod planfile;

@@ -94,6 +94,8 @@ pub fn summaries(solved: &[&PlanStats]) -> StatsSummaries {
 pub struct BenchReport {
     /// Scenario name.
     pub scenario: String,
+    /// Movable objects in the scenario.
+    pub objects: usize,
     /// Planner name.
     pub planner: String,
     /// Runs made.
@@ -218,6 +220,7 @@ mod tests {
         let solved = [&a, &b];
         let report = BenchReport {
             scenario: "s".into(),
+            objects: 1,
             planner: "p".into(),
             runs: 3,
             solved: 2,
@@ -242,6 +245,7 @@ mod tests {
         assert!(text.find("\"total_s\"").unwrap() < text.find("\"collision_checks\"").unwrap());
         for k in [
             "scenario",
+            "objects",
             "planner",
             "runs",
             "solved",

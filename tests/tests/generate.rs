@@ -1,0 +1,61 @@
+//! The scaling study's scenes (`mopl_scenarios::generate::mobile_blocked`): every object count
+//! gives a valid scenario — it builds, so its start is collision-free and its goal lies on a
+//! support — whose goal is free of the walls and boxes, and the smallest and largest scenes
+//! solve with plans the validator accepts.
+
+use mopl_core::goal::CoordGoal;
+use mopl_core::{ObjectPose, ValidationOptions, validate};
+use mopl_scenarios::generate::{MOBILE_BLOCKED_OBJECTS, mobile_blocked};
+use mopl_tests::{build_str, run, solved};
+
+#[test]
+fn every_object_count_gives_a_valid_scene() {
+    for n in MOBILE_BLOCKED_OBJECTS {
+        let text = mobile_blocked(n).unwrap();
+        let b = build_str(&text, &format!("mobile_blocked_n{n}.ron"));
+        let p = &b.problem;
+        assert_eq!(p.objects.len(), n);
+        // The package to rearrange can rest at its goal: no wall or box is there.
+        let (i, g) = p
+            .goal
+            .objects
+            .iter()
+            .enumerate()
+            .find(|(_, g)| g.coords[0].is_fixed())
+            .expect("one package has a goal");
+        let [
+            CoordGoal::Fixed(x),
+            CoordGoal::Fixed(y),
+            CoordGoal::Fixed(z),
+            _,
+        ] = g.coords
+        else {
+            panic!("a goal position");
+        };
+        assert_eq!(
+            p.world
+                .object_obstacle_contact(i, &ObjectPose::new(x, y, z, 0.0)),
+            None,
+            "{n} objects"
+        );
+        // Each added package stands somewhere new.
+        for (a, pa) in p.start.objects.iter().enumerate() {
+            for pb in &p.start.objects[a + 1..] {
+                assert!(pa.distance(pb) > 0.4, "{n} objects: packages overlap");
+            }
+        }
+    }
+}
+
+#[test]
+fn the_smallest_and_largest_scenes_solve_and_validate() {
+    for n in [2, 8] {
+        let b = build_str(
+            &mobile_blocked(n).unwrap(),
+            &format!("mobile_blocked_n{n}.ron"),
+        );
+        let plan = solved(&run(&b, 1), &format!("{n} objects"));
+        validate(&b.problem, &plan, &ValidationOptions::default())
+            .unwrap_or_else(|v| panic!("{n} objects: {v}"));
+    }
+}
