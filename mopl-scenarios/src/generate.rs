@@ -73,7 +73,7 @@ const PACKAGES: [Package; 8] = [
 ];
 
 /// The text of a MOBILE BLOCKED scenario with `objects` packages: the bundled file's walls,
-/// boxes, robot and settings, with the first `objects` packages of [`PACKAGES`] (the bundled
+/// boxes, robot and settings, with the first `objects` packages of this module's list (the bundled
 /// scene is the one with 4). Its name is `mobile_blocked_n<objects>`.
 pub fn mobile_blocked(objects: usize) -> Result<String, String> {
     if !MOBILE_BLOCKED_OBJECTS.contains(&objects) {
