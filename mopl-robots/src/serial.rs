@@ -28,6 +28,11 @@ use crate::ik::{DlsIk, DlsParams};
 /// anywhere. It has no meshes, so it needs no `base_dir`.
 pub const KUKA_LWR4_URDF: &str = include_str!("../robots/kuka_lwr4.urdf");
 
+/// The project's humanoid torso and right arm in the manner of the Meka M1
+/// (`robots/meka_torso_arm.urdf`, MEKA CLEAN-UP): 3 torso and 7 arm joints; its tool frame is
+/// the link `grasp`, the chain's tip. No meshes, so it needs no `base_dir`.
+pub const MEKA_TORSO_ARM_URDF: &str = include_str!("../robots/meka_torso_arm.urdf");
+
 /// The KUKA arm's tool frame (the grasp centre): 0.285 m beyond the flange, link `link_7`.
 pub const KUKA_LWR4_TOOL: XyzRpy = ([0.0, 0.0, 0.285], [0.0; 3]);
 

@@ -8,7 +8,7 @@ use mopl_primitives::{
     Pickup, PickupParams, Push, PushParams, TransferRigid, TransferRigidParams, Transit,
     TransitParams,
 };
-use mopl_robots::serial::KUKA_LWR4_URDF;
+use mopl_robots::serial::{KUKA_LWR4_URDF, MEKA_TORSO_ARM_URDF};
 use mopl_robots::{PlanarBase, PlanarBaseParams, RobotError, SerialChain, SerialChainParams};
 use serde::Deserialize;
 
@@ -74,7 +74,8 @@ pub(crate) fn register(r: &mut Registry) -> Result<(), RegistryError> {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct SerialChainSpec {
-    /// A built-in model's name (`kuka_lwr4`) or a URDF file, relative to the scenario file.
+    /// A built-in model's name (`kuka_lwr4`, `meka_torso_arm`) or a URDF file, relative to the
+    /// scenario file.
     urdf: String,
     /// Root, tip, tool frame, base pose, self-collision rule, IK settings.
     #[serde(default)]
@@ -85,6 +86,7 @@ struct SerialChainSpec {
 fn builtin_urdf(name: &str) -> Option<&'static str> {
     match name {
         "kuka_lwr4" => Some(KUKA_LWR4_URDF),
+        "meka_torso_arm" => Some(MEKA_TORSO_ARM_URDF),
         _ => None,
     }
 }
