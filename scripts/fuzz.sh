@@ -39,10 +39,10 @@ for target in "${targets[@]}"; do
     mkdir -p "$corpus" "$artifacts"
     mapfile -t seeds < <(seeds_of "$target")
     flags=(-max_total_time="$seconds" -print_final_stats=1)
-    # The scenario dictionary holds the words of scenario files: without it the fuzzer rarely
-    # gets past the RON parser to `build`.
-    if [[ $target == scenario ]]; then
-        flags+=(-dict=fuzz/scenario.dict)
+    # A dictionary holds the words of the target's files: without one the fuzzer rarely gets
+    # past the parser (RON for scenarios, JSON for plans) to the code behind it.
+    if [[ -f fuzz/$target.dict ]]; then
+        flags+=(-dict="fuzz/$target.dict")
     fi
     printf '\n==> %s: %ss, corpus %s, seeds %s\n' "$target" "$seconds" "$corpus" "${seeds[*]}"
     started=$SECONDS
