@@ -21,6 +21,8 @@ pub mod sampler;
 pub mod space;
 pub mod stats;
 pub mod termination;
+#[cfg(test)]
+mod test_ball;
 pub mod trajectory;
 pub mod validate;
 

@@ -850,57 +850,8 @@ mod tests {
     use crate::collision::Shape;
     use crate::goal::{CoordGoal, Goal, ObjectGoal};
     use crate::problem::{Object, ProblemParts, Support};
-    use crate::robot::{JointLimit, Link, Robot};
     use crate::space::ObjectPose;
-
-    /// A ball of radius 0.2 at height 0.5, moved by joints x and y; the tool is its centre.
-    #[derive(Debug)]
-    struct Ball {
-        limits: Vec<JointLimit>,
-        links: Vec<Link>,
-    }
-
-    impl Ball {
-        fn new() -> Ball {
-            Ball {
-                limits: vec![
-                    JointLimit {
-                        min: -2.0,
-                        max: 2.0
-                    };
-                    2
-                ],
-                links: vec![Link {
-                    name: "ball".into(),
-                    shapes: vec![(Iso3::identity(), Shape::Sphere { radius: 0.2 })],
-                }],
-            }
-        }
-    }
-
-    impl Robot for Ball {
-        fn name(&self) -> &str {
-            "ball"
-        }
-        fn limits(&self) -> &[JointLimit] {
-            &self.limits
-        }
-        fn links(&self) -> &[Link] {
-            &self.links
-        }
-        fn link_poses(&self, q: &[f64], out: &mut [Iso3]) {
-            out[0] = self.tool_pose(q);
-        }
-        fn tool_pose(&self, q: &[f64]) -> Iso3 {
-            Iso3::translation(q[0], q[1], 0.5)
-        }
-        fn tool_links(&self) -> &[usize] {
-            &[0]
-        }
-        fn max_displacement(&self, a: &[f64], b: &[f64]) -> f64 {
-            crate::space::joint_distance(a, b)
-        }
-    }
+    use crate::test_ball::Ball;
 
     /// The ball at (−1, 0); a wall at (−1, 1); a can (r 0.2) at the origin that must go to
     /// (1, 0); the floor holds object centres at z 0.5 within |x|, |y| ≤ 1.5.

@@ -277,12 +277,15 @@ impl Primitive for Push {
         };
         let robot = &*problem.robot;
         let t_stand = robot.tool_pose(&q_stand);
-        let q_at = if self.params.approach > 0.0 || self.params.approach_height > 0.0 {
-            let back = Translation3::new(
-                -self.params.approach * dir.0,
-                -self.params.approach * dir.1,
-                self.params.approach_height,
-            );
+        // The hand comes in from `back` of the pushing pose and, after a whole push, leaves by
+        // the same offset.
+        let approaches = self.params.approach > 0.0 || self.params.approach_height > 0.0;
+        let back = Translation3::new(
+            -self.params.approach * dir.0,
+            -self.params.approach * dir.1,
+            self.params.approach_height,
+        );
+        let q_at = if approaches {
             let t_pre = back * t_stand;
             let Some(q_pre) = ctx.solve_ik(&pose_goal(&t_pre), &q_stand) else {
                 return Propagation::default();
@@ -351,13 +354,8 @@ impl Primitive for Push {
         // The hand leaves the way it came: from right behind the object, a joint-space line
         // to wherever the arm goes next would mostly sweep through the object or, in a
         // cabinet, through its walls.
-        if pushed_all && (self.params.approach > 0.0 || self.params.approach_height > 0.0) {
+        if pushed_all && approaches {
             let t_end = robot.tool_pose(&last.robot);
-            let back = Translation3::new(
-                -self.params.approach * dir.0,
-                -self.params.approach * dir.1,
-                self.params.approach_height,
-            );
             let (retreat, _) = straight_segment(
                 ctx,
                 &self.name,

@@ -3,8 +3,7 @@
 //! support — whose goal is free of the walls and boxes, and the smallest and largest scenes
 //! solve with plans the validator accepts.
 
-use mopl_core::goal::CoordGoal;
-use mopl_core::{ObjectPose, ValidationOptions, validate};
+use mopl_core::{ValidationOptions, validate};
 use mopl_scenarios::generate::{MOBILE_BLOCKED_OBJECTS, mobile_blocked};
 use mopl_tests::{build_str, run, solved};
 
@@ -23,18 +22,9 @@ fn every_object_count_gives_a_valid_scene() {
             .enumerate()
             .find(|(_, g)| g.coords[0].is_fixed())
             .expect("one package has a goal");
-        let [
-            CoordGoal::Fixed(x),
-            CoordGoal::Fixed(y),
-            CoordGoal::Fixed(z),
-            _,
-        ] = g.coords
-        else {
-            panic!("a goal position");
-        };
+        let goal = g.project(&p.start.objects[i]);
         assert_eq!(
-            p.world
-                .object_obstacle_contact(i, &ObjectPose::new(x, y, z, 0.0)),
+            p.world.object_obstacle_contact(i, &goal),
             None,
             "{n} objects"
         );

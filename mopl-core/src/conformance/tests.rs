@@ -9,62 +9,9 @@ use super::*;
 use crate::collision::Shape;
 use crate::goal::{CoordGoal, Goal, ObjectGoal};
 use crate::problem::{Object, ProblemParts, Support};
-use crate::robot::{JointLimit, Link};
 use crate::stats::{Outcome, OutcomeKind, PlanStats};
+use crate::test_ball::Ball;
 use crate::trajectory::{Segment, Trajectory};
-
-/// A ball of radius 0.2 at height 0.5 moved by joints x and y; `lazy` halves its
-/// displacement bound.
-#[derive(Debug)]
-struct Ball {
-    limits: Vec<JointLimit>,
-    links: Vec<Link>,
-    lazy: bool,
-}
-
-impl Ball {
-    fn new(lazy: bool) -> Ball {
-        Ball {
-            limits: vec![
-                JointLimit {
-                    min: -2.0,
-                    max: 2.0
-                };
-                2
-            ],
-            links: vec![Link {
-                name: "ball".into(),
-                shapes: vec![(Iso3::identity(), Shape::Sphere { radius: 0.2 })],
-            }],
-            lazy,
-        }
-    }
-}
-
-impl Robot for Ball {
-    fn name(&self) -> &str {
-        "ball"
-    }
-    fn limits(&self) -> &[JointLimit] {
-        &self.limits
-    }
-    fn links(&self) -> &[Link] {
-        &self.links
-    }
-    fn link_poses(&self, q: &[f64], out: &mut [Iso3]) {
-        out[0] = self.tool_pose(q);
-    }
-    fn tool_pose(&self, q: &[f64]) -> Iso3 {
-        Iso3::translation(q[0], q[1], 0.5)
-    }
-    fn tool_links(&self) -> &[usize] {
-        &[0]
-    }
-    fn max_displacement(&self, a: &[f64], b: &[f64]) -> f64 {
-        let d = crate::space::joint_distance(a, b);
-        if self.lazy { d / 2.0 } else { d }
-    }
-}
 
 /// The ways the test plugins can be broken.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -209,7 +156,7 @@ impl Planner for Straight {
 fn problem(lazy: bool) -> Problem {
     Problem::new(ProblemParts {
         name: "room".into(),
-        robot: Arc::new(Ball::new(lazy)),
+        robot: Arc::new(Ball::with_lazy_bound(lazy)),
         obstacles: Vec::new(),
         objects: vec![Object {
             name: "can".into(),
@@ -247,7 +194,7 @@ fn rng() -> Rng {
 #[test]
 fn the_robot_check_catches_an_underestimated_displacement() {
     let s = Uniform(Fault::None);
-    check_robot(&Ball::new(false), &problem(false), &s, &mut rng(), 8).unwrap();
+    check_robot(&Ball::new(), &problem(false), &s, &mut rng(), 8).unwrap();
     let p = problem(true);
     let e = check_robot(&*p.robot, &p, &s, &mut rng(), 8).unwrap_err();
     assert!(e.contains("underestimates"), "{e}");
