@@ -63,6 +63,24 @@ pub struct IkGoal {
     pub orientation: Orientation,
 }
 
+impl IkGoal {
+    /// How far the tool pose `tool` is from meeting the goal: the distance of its origin from
+    /// the goal's position (m) and its turn from the nearest acceptable orientation (rad).
+    /// Under `FreeAbout` that turn is the swing of the axis: a twist about it costs nothing.
+    pub fn error(&self, tool: &crate::Iso3) -> (f64, f64) {
+        let dp = (tool.translation.vector - self.position.coords).norm();
+        let angle = match self.orientation {
+            Orientation::Free => 0.0,
+            Orientation::Fixed(r) => tool.rotation.angle_to(&r),
+            Orientation::FreeAbout { axis, nominal } => {
+                let moved = (tool.rotation * nominal.inverse()) * axis.into_inner();
+                moved.dot(&axis).clamp(-1.0, 1.0).acos()
+            }
+        };
+        (dp, angle)
+    }
+}
+
 /// Inverse kinematics: a capability some robots offer.
 pub trait InverseKinematics: Send + Sync {
     /// A joint vector inside the limits that puts the tool at `goal`, starting the search from

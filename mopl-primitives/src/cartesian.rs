@@ -82,17 +82,17 @@ pub fn points(a: &Iso3, b: &Iso3, p: &CartesianParams) -> usize {
 /// Halvings of a step allowed where joints move faster than `max_joint_step` allows.
 const MAX_HALVINGS: u32 = 5;
 
-/// Follows the tool poses `pose(s)` for s from 0 to 1 in at least `n` steps from the joint
-/// vector `q0` (whose tool pose is `pose(0)`); returns the pairs (s, solution) found, halving a
-/// step where the joints move too fast or the joint-space piece strays from the path, and
+/// Follows the tool goals `goal(s)` for s from 0 to 1 in at least `n` steps from the joint
+/// vector `q0` (whose tool pose meets `goal(0)`); returns the pairs (s, solution) found, halving
+/// a step where the joints move too fast or the joint-space piece strays from the path, and
 /// stopping at the first IK failure or a jump that halving cannot remove (so the last s may be
-/// below 1).
+/// below 1). A goal may leave a turn free (`FreeAbout`): the path then turns as IK finds best.
 pub fn follow(
     ctx: &mut PropagateCtx,
     q0: &[f64],
     n: usize,
     p: &CartesianParams,
-    mut pose: impl FnMut(f64) -> Iso3,
+    mut goal: impl FnMut(f64) -> IkGoal,
 ) -> Vec<(f64, Vec<f64>)> {
     let mut out: Vec<(f64, Vec<f64>)> = Vec::with_capacity(n);
     let full = 1.0 / n as f64;
@@ -113,15 +113,23 @@ pub fn follow(
             }
         }
         let q = ctx
-            .solve_ik_near(&pose_goal(&pose(next)), &guess)
+            .solve_ik_near(&goal(next), &guess)
             .filter(|q| max_joint_delta(last, q) <= p.max_joint_step)
             .filter(|q| {
                 for ((m, a), b) in mid.iter_mut().zip(last).zip(q) {
                     *m = 0.5 * (a + b);
                 }
-                let (at, want) = (robot.tool_pose(&mid), pose(0.5 * (s + next)));
-                let off = (at.translation.vector - want.translation.vector).norm();
-                off <= p.max_deviation && at.rotation.angle_to(&want.rotation) <= p.max_deviation
+                // The middle meets the goal there, and turns halfway between the ends (which
+                // bounds a free turn's wobble as well as a fixed one's).
+                let at = robot.tool_pose(&mid);
+                let (off, turn) = goal(0.5 * (s + next)).error(&at);
+                let halfway = robot
+                    .tool_pose(last)
+                    .rotation
+                    .slerp(&robot.tool_pose(q).rotation, 0.5);
+                off <= p.max_deviation
+                    && turn <= p.max_deviation
+                    && at.rotation.angle_to(&halfway) <= p.max_deviation
             });
         match q {
             Some(q) => {
@@ -154,7 +162,9 @@ pub fn straight_segment(
     p: &CartesianParams,
     mut config: impl FnMut(f64, Vec<f64>) -> Config,
 ) -> (Option<Segment>, bool) {
-    let path = follow(ctx, q0, points(t0, t1, p), p, |s| interpolate(t0, t1, s));
+    let path = follow(ctx, q0, points(t0, t1, p), p, |s| {
+        pose_goal(&interpolate(t0, t1, s))
+    });
     let complete = path.last().is_some_and(|(s, _)| *s >= 1.0);
     if path.is_empty() {
         return (None, false);

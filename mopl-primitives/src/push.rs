@@ -317,7 +317,9 @@ impl Primitive for Push {
         let t0 = robot.tool_pose(&q_at);
         let t1 = Translation3::new(dir.0 * length, dir.1 * length, 0.0) * t0;
         let n = cartesian::points(&t0, &t1, &c);
-        let path = follow(ctx, &q_at, n, &c, |s| cartesian::interpolate(&t0, &t1, s));
+        let path = follow(ctx, &q_at, n, &c, |s| {
+            cartesian::pose_goal(&cartesian::interpolate(&t0, &t1, s))
+        });
         let mut waypoints = vec![objects_at(q_at.clone())];
         let mut pushed_all = false;
         for (s, q) in path {

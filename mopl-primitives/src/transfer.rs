@@ -2,9 +2,10 @@
 //! straight line to its target; on a support it is lowered, released and the tool retreats, in
 //! free space it stays in the hand.
 
+use mopl_core::robot::{IkGoal, Orientation};
 use mopl_core::{
-    Config, Contact, Iso3, ObjectPose, Primitive, PrimitiveKind, Problem, PropagateCtx,
-    Propagation, Segment,
+    Config, Contact, Iso3, ObjectPose, Point3, Primitive, PrimitiveKind, Problem, PropagateCtx,
+    Propagation, Segment, Vec3,
 };
 use serde::Deserialize;
 
@@ -37,7 +38,9 @@ impl TransferRigid {
     }
 }
 
-/// One straight carry: the object from `a` to `b` with the grasp fixed; the (s, q) reached.
+/// One straight carry: the object from `a` to `b` with the grasp fixed; the poses and joint
+/// vectors reached. With `yaw_free` the object turns about the vertical as the tool does (IK
+/// leaves that turn free), so the poses' yaws are the tool's, not `b`'s.
 fn carry(
     ctx: &mut PropagateCtx,
     q0: &[f64],
@@ -45,13 +48,47 @@ fn carry(
     b: &ObjectPose,
     grasp: &Iso3,
     p: &GraspParams,
+    yaw_free: bool,
 ) -> Vec<(ObjectPose, Vec<f64>)> {
     let (ta, tb) = (tool_for(a, grasp), tool_for(b, grasp));
     let n = cartesian::points(&ta, &tb, &p.cartesian);
-    follow(ctx, q0, n, &p.cartesian, |s| tool_for(&a.lerp(b, s), grasp))
-        .into_iter()
-        .map(|(s, q)| (a.lerp(b, s), q))
+    let goal = |s: f64| {
+        let t = tool_for(&a.lerp(b, s), grasp);
+        if yaw_free {
+            IkGoal {
+                position: Point3::from(t.translation.vector),
+                orientation: Orientation::FreeAbout {
+                    axis: Vec3::z_axis(),
+                    nominal: t.rotation,
+                },
+            }
+        } else {
+            cartesian::pose_goal(&t)
+        }
+    };
+    let robot = &*ctx.problem.robot;
+    let path = follow(ctx, q0, n, &p.cartesian, goal);
+    path.into_iter()
+        .map(|(s, q)| {
+            let mut o = a.lerp(b, s);
+            if yaw_free {
+                // The grasp holds the tool above the object's centre, so a turn about the
+                // vertical through the tool leaves the centre on the line.
+                let held = robot.tool_pose(&q) * grasp;
+                let x = held.rotation * Vec3::x();
+                o.yaw = x.y.atan2(x.x);
+            }
+            (o, q)
+        })
         .collect()
+}
+
+/// Does the last of `held` carry object `i` to `o`'s position (its yaw may differ)?
+fn arrived(held: &[Config], i: usize, o: &ObjectPose) -> bool {
+    held.last().is_some_and(|c| {
+        let h = &c.objects[i];
+        (h.x, h.y, h.z) == (o.x, o.y, o.z)
+    })
 }
 
 impl Primitive for TransferRigid {
@@ -93,6 +130,7 @@ impl Primitive for TransferRigid {
         };
         let done =
             |held: &[Config], o: &ObjectPose| held.last().is_some_and(|c| c.objects[i] == *o);
+        let free = g.carry_yaw_free;
         let hold_segment = |waypoints: Vec<Config>| Segment {
             primitive: self.name.clone(),
             kind: PrimitiveKind::Transfer,
@@ -100,7 +138,7 @@ impl Primitive for TransferRigid {
             waypoints,
         };
         if !on_support {
-            let path = carry(ctx, &from.robot, &obj, &target, &grasp, g);
+            let path = carry(ctx, &from.robot, &obj, &target, &grasp, g, false);
             push(path, &mut held);
             let mut reached = false;
             if done(&held, &target) {
@@ -126,20 +164,25 @@ impl Primitive for TransferRigid {
             return Propagation { segments, reached };
         }
         let above = ObjectPose::new(target.x, target.y, target.z + g.lift, target.yaw);
-        let path = carry(ctx, &from.robot, &obj, &above, &grasp, g);
+        let path = carry(ctx, &from.robot, &obj, &above, &grasp, g, free);
         push(path, &mut held);
-        if done(&held, &above) {
-            let q = held.last().expect("not empty").robot.clone();
-            let path = carry(ctx, &q, &above, &target, &grasp, g);
+        let mut placed = false;
+        if arrived(&held, i, &above) {
+            // Lowered while turning from the yaw the carry arrived with to the target's, so
+            // that a placement can meet a tree vertex exactly.
+            let last = held.last().expect("not empty");
+            let (q, over) = (last.robot.clone(), last.objects[i]);
+            let path = carry(ctx, &q, &over, &target, &grasp, g, false);
             push(path, &mut held);
+            placed = arrived(&held, i, &target);
         }
         let mut segments = Vec::new();
-        let placed = done(&held, &target);
         let last = held.last().expect("not empty").clone();
         if held.len() > 1 {
             segments.push(hold_segment(held));
         }
         if placed {
+            let placed_at = last.objects[i];
             // Released: the tool backs off along its axis, the object left on the support.
             let t0 = robot.tool_pose(&last.robot);
             let t1 = GraspParams::retreat(&t0, g.approach);
@@ -151,7 +194,7 @@ impl Primitive for TransferRigid {
                 &t0,
                 &t1,
                 &g.cartesian,
-                |_, q| config(q, target),
+                |_, q| config(q, placed_at),
             );
             segments.extend(back);
         }

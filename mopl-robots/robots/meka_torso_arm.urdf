@@ -60,9 +60,10 @@
   </joint>
   <link name="chest">
     <collision>
-      <!-- Chest: y within +-0.15, so the upper arm (0.22 out, radius 0.045) clears it. -->
+      <!-- Chest: y within +-0.12, so the upper arm (0.22 out, radius 0.045) clears it even
+           turned 20 degrees inwards (a humanoid reaching across itself). -->
       <origin xyz="0 0 0.16"/>
-      <geometry><box size="0.20 0.30 0.28"/></geometry>
+      <geometry><box size="0.20 0.24 0.28"/></geometry>
     </collision>
     <collision>
       <!-- Head. -->

@@ -151,12 +151,7 @@ pub fn check_robot(
 /// An IK solution `q` for `goal` lies within the limits and puts the tool at the goal.
 fn check_ik_solution(robot: &dyn Robot, goal: &IkGoal, q: &[f64]) -> Result<(), String> {
     joints_within(robot, q).map_err(|e| format!("solution {q:?}: {e}"))?;
-    let t = robot.tool_pose(q);
-    let dp = (t.translation.vector - goal.position.coords).norm();
-    let angle = match goal.orientation {
-        Orientation::Fixed(r) => t.rotation.angle_to(&r),
-        Orientation::Free | Orientation::FreeAbout { .. } => 0.0,
-    };
+    let (dp, angle) = goal.error(&robot.tool_pose(q));
     if !(dp <= IK_POSITION_TOLERANCE && angle <= IK_ANGLE_TOLERANCE) {
         return Err(format!(
             "solution {q:?} puts the tool {dp:.3e} m and {angle:.3e} rad from the goal"
