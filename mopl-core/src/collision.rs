@@ -91,6 +91,16 @@ impl Shape {
         }
     }
 
+    /// Is the shape round about its own z axis (a ball, an upright cylinder or capsule)? Then
+    /// a turn about that axis changes nothing anyone could see or hit: a hand may twist about
+    /// a held bottle without the bottle's pose changing.
+    pub fn is_round(&self) -> bool {
+        matches!(
+            self,
+            Shape::Sphere { .. } | Shape::Cylinder { .. } | Shape::Capsule { .. }
+        )
+    }
+
     /// Radius of a sphere about the shape's origin that contains it.
     pub fn bounding_radius(&self) -> f64 {
         match self {

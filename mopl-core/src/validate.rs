@@ -807,7 +807,13 @@ impl Validator<'_> {
                 let i = *object;
                 let now = robot.tool_pose(&q.robot).inverse() * q.objects[i].isometry();
                 let offset = (now.translation.vector - grasp.translation.vector).norm();
-                let angle = grasp.rotation.angle_to(&now.rotation);
+                let angle = if p.objects[i].shape.is_round() {
+                    // The hand may twist about a round object's axis: only a tilt slips.
+                    let z = (grasp.rotation.inverse() * now.rotation) * crate::Vec3::z();
+                    z.z.clamp(-1.0, 1.0).acos()
+                } else {
+                    grasp.rotation.angle_to(&now.rotation)
+                };
                 if offset > self.opts.grasp_tolerance || angle > self.opts.grasp_tolerance {
                     return Err(ViolationKind::GraspSlipped {
                         object: p.objects[i].name.clone(),
@@ -856,6 +862,14 @@ mod tests {
     /// The ball at (−1, 0); a wall at (−1, 1); a can (r 0.2) at the origin that must go to
     /// (1, 0); the floor holds object centres at z 0.5 within |x|, |y| ≤ 1.5.
     fn problem() -> Problem {
+        problem_with(Shape::Cylinder {
+            radius: 0.2,
+            half_height: 0.25,
+        })
+    }
+
+    /// As [`problem`], the can's shape replaced by `shape`.
+    fn problem_with(shape: Shape) -> Problem {
         Problem::new(ProblemParts {
             name: "test".into(),
             robot: Arc::new(Ball::new()),
@@ -868,10 +882,7 @@ mod tests {
             )],
             objects: vec![Object {
                 name: "can".into(),
-                shape: Shape::Cylinder {
-                    radius: 0.2,
-                    half_height: 0.25,
-                },
+                shape,
             }],
             supports: vec![Support {
                 name: "floor".into(),
@@ -1279,6 +1290,33 @@ mod tests {
         assert_eq!(v.segment, 1);
         assert!(
             matches!(&v.kind, ViolationKind::GraspSlipped { object, .. } if object == "can"),
+            "{v}"
+        );
+    }
+
+    #[test]
+    fn a_round_object_may_turn_in_the_hand_a_box_may_not() {
+        // The ball does not turn; the held object turns 1 rad about its axis on the way.
+        let turned = |rx: f64, ry: f64| {
+            let mut c = cfg(rx, ry, 1.0, 0.0);
+            c.objects[0].yaw = 1.0;
+            c
+        };
+        let segments = vec![
+            transit(vec![cfg(-1.0, 0.0, 0.0, 0.0), cfg(-0.41, 0.0, 0.0, 0.0)]),
+            hold(vec![cfg(-0.41, 0.0, 0.0, 0.0), turned(0.59, 0.0)]),
+            transit(vec![turned(0.59, 0.0), turned(0.59, -0.6)]),
+        ];
+        let plan = Trajectory { segments };
+        let opts = ValidationOptions::default();
+        validate(&problem(), &plan, &opts).expect("the can turns freely in the hand");
+        let boxed = problem_with(Shape::Cuboid {
+            half_extents: [0.2, 0.2, 0.25],
+        });
+        let v = validate(&boxed, &plan, &opts).expect_err("a box turned in the hand slipped");
+        assert_eq!(v.segment, 1, "{v}");
+        assert!(
+            matches!(&v.kind, ViolationKind::GraspSlipped { angle, .. } if *angle > opts.grasp_tolerance),
             "{v}"
         );
     }

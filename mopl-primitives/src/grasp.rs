@@ -27,13 +27,6 @@ pub struct GraspParams {
     pub lift: f64,
     /// How finely the straight tool motions are followed.
     pub cartesian: CartesianParams,
-    /// Carrying an object to a support, let its turn about the vertical change as IK finds
-    /// best (the grasp's free degree of freedom used along the whole carry, not only at its
-    /// ends). An arm whose reach is a thin shell, like a humanoid's with a short elbow range,
-    /// cannot keep the hand's heading fixed over a long carry. Off, the object's yaw is
-    /// interpolated exactly from start to target. Carries into free space always end at the
-    /// target's yaw, so they can meet a tree vertex exactly.
-    pub carry_yaw_free: bool,
 }
 
 impl Default for GraspParams {
@@ -44,7 +37,6 @@ impl Default for GraspParams {
             approach: 0.08,
             lift: 0.05,
             cartesian: CartesianParams::default(),
-            carry_yaw_free: false,
         }
     }
 }

@@ -39,8 +39,10 @@ impl TransferRigid {
 }
 
 /// One straight carry: the object from `a` to `b` with the grasp fixed; the poses and joint
-/// vectors reached. With `yaw_free` the object turns about the vertical as the tool does (IK
-/// leaves that turn free), so the poses' yaws are the tool's, not `b`'s.
+/// vectors reached. With `twist_free` (a round object) the tool may also twist about the
+/// vertical as IK finds best: a round object looks the same at any twist, so its poses are
+/// still those of the straight line, while the arm gains a degree of freedom all along (the
+/// grasp's free turn, which otherwise only its ends use).
 fn carry(
     ctx: &mut PropagateCtx,
     q0: &[f64],
@@ -48,13 +50,13 @@ fn carry(
     b: &ObjectPose,
     grasp: &Iso3,
     p: &GraspParams,
-    yaw_free: bool,
+    twist_free: bool,
 ) -> Vec<(ObjectPose, Vec<f64>)> {
     let (ta, tb) = (tool_for(a, grasp), tool_for(b, grasp));
     let n = cartesian::points(&ta, &tb, &p.cartesian);
     let goal = |s: f64| {
         let t = tool_for(&a.lerp(b, s), grasp);
-        if yaw_free {
+        if twist_free {
             IkGoal {
                 position: Point3::from(t.translation.vector),
                 orientation: Orientation::FreeAbout {
@@ -66,29 +68,10 @@ fn carry(
             cartesian::pose_goal(&t)
         }
     };
-    let robot = &*ctx.problem.robot;
-    let path = follow(ctx, q0, n, &p.cartesian, goal);
-    path.into_iter()
-        .map(|(s, q)| {
-            let mut o = a.lerp(b, s);
-            if yaw_free {
-                // The grasp holds the tool above the object's centre, so a turn about the
-                // vertical through the tool leaves the centre on the line.
-                let held = robot.tool_pose(&q) * grasp;
-                let x = held.rotation * Vec3::x();
-                o.yaw = x.y.atan2(x.x);
-            }
-            (o, q)
-        })
+    follow(ctx, q0, n, &p.cartesian, goal)
+        .into_iter()
+        .map(|(s, q)| (a.lerp(b, s), q))
         .collect()
-}
-
-/// Does the last of `held` carry object `i` to `o`'s position (its yaw may differ)?
-fn arrived(held: &[Config], i: usize, o: &ObjectPose) -> bool {
-    held.last().is_some_and(|c| {
-        let h = &c.objects[i];
-        (h.x, h.y, h.z) == (o.x, o.y, o.z)
-    })
 }
 
 impl Primitive for TransferRigid {
@@ -130,7 +113,8 @@ impl Primitive for TransferRigid {
         };
         let done =
             |held: &[Config], o: &ObjectPose| held.last().is_some_and(|c| c.objects[i] == *o);
-        let free = g.carry_yaw_free;
+        // Carries into free space end exactly at the target's hold, so they keep the twist.
+        let round = problem.objects[i].shape.is_round();
         let hold_segment = |waypoints: Vec<Config>| Segment {
             primitive: self.name.clone(),
             kind: PrimitiveKind::Transfer,
@@ -164,25 +148,20 @@ impl Primitive for TransferRigid {
             return Propagation { segments, reached };
         }
         let above = ObjectPose::new(target.x, target.y, target.z + g.lift, target.yaw);
-        let path = carry(ctx, &from.robot, &obj, &above, &grasp, g, free);
+        let path = carry(ctx, &from.robot, &obj, &above, &grasp, g, round);
         push(path, &mut held);
-        let mut placed = false;
-        if arrived(&held, i, &above) {
-            // Lowered while turning from the yaw the carry arrived with to the target's, so
-            // that a placement can meet a tree vertex exactly.
-            let last = held.last().expect("not empty");
-            let (q, over) = (last.robot.clone(), last.objects[i]);
-            let path = carry(ctx, &q, &over, &target, &grasp, g, false);
+        if done(&held, &above) {
+            let q = held.last().expect("not empty").robot.clone();
+            let path = carry(ctx, &q, &above, &target, &grasp, g, round);
             push(path, &mut held);
-            placed = arrived(&held, i, &target);
         }
         let mut segments = Vec::new();
+        let placed = done(&held, &target);
         let last = held.last().expect("not empty").clone();
         if held.len() > 1 {
             segments.push(hold_segment(held));
         }
         if placed {
-            let placed_at = last.objects[i];
             // Released: the tool backs off along its axis, the object left on the support.
             let t0 = robot.tool_pose(&last.robot);
             let t1 = GraspParams::retreat(&t0, g.approach);
@@ -194,7 +173,7 @@ impl Primitive for TransferRigid {
                 &t0,
                 &t1,
                 &g.cartesian,
-                |_, q| config(q, placed_at),
+                |_, q| config(q, target),
             );
             segments.extend(back);
         }

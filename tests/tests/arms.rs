@@ -81,28 +81,3 @@ fn an_arm_push_leaves_the_way_it_came() {
     );
     assert_eq!(retreat.end().objects, pushed.objects);
 }
-
-#[test]
-fn carries_that_let_the_object_turn_still_validate() {
-    // kuka_table with every carry to a table free to turn the cylinder about the vertical: the
-    // validator checks the held cylinder follows the hand at every waypoint and rests upright.
-    let text = std::fs::read_to_string(
-        mopl_tests::repo_root().join("mopl-scenarios/scenarios/kuka_table.ron"),
-    )
-    .expect("bundled");
-    let free = text.replace(
-        "lift: 0.12, cartesian: (step: 0.02, max_joint_step: 0.04))",
-        "lift: 0.12, cartesian: (step: 0.02, max_joint_step: 0.04), carry_yaw_free: true)",
-    );
-    assert_eq!(
-        free.matches("carry_yaw_free").count(),
-        2,
-        "both grasps changed"
-    );
-    let b = mopl_tests::build_str(&free, "kuka_table_free_turn.ron");
-    for seed in 1..=2 {
-        let plan = solved(&run(&b, seed), &format!("seed {seed}"));
-        validate(&b.problem, &plan, &ValidationOptions::default())
-            .unwrap_or_else(|v| panic!("seed {seed}: {v}"));
-    }
-}
