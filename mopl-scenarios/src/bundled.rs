@@ -16,6 +16,10 @@ const BUNDLED: &[(&str, &str)] = &[
         "kuka_cabinet",
         include_str!("../scenarios/kuka_cabinet.ron"),
     ),
+    (
+        "meka_cleanup",
+        include_str!("../scenarios/meka_cleanup.ron"),
+    ),
 ];
 
 /// The names of the bundled scenarios.

@@ -16,7 +16,8 @@ fn every_bundled_scenario_loads_and_builds() {
             "mobile_blocked",
             "mobile_blocked_3",
             "kuka_table",
-            "kuka_cabinet"
+            "kuka_cabinet",
+            "meka_cleanup"
         ]
     );
     for name in names {

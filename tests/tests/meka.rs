@@ -1,12 +1,12 @@
-//! The bundled humanoid torso and arm (`meka_torso_arm`, MEKA CLEAN-UP): the joints and limits of
-//! SCENARIOS.md, forward kinematics against hand-computed poses, and inverse kinematics that
-//! grasps the task's bottles where they start and end, from the stance the task will use.
+//! The bundled humanoid torso and arm (`meka_torso_arm`) and its task MEKA CLEAN-UP: the joints
+//! and limits of SCENARIOS.md, forward kinematics against hand-computed poses, free grasps of
+//! the task's bottles from its stance, and the task solved and validated for a few seeds.
 
-use mopl_core::robot::{IkGoal, Orientation};
-use mopl_core::{Iso3, Point3, Rng, Robot, Vec3};
+use mopl_core::collision::{CheckScope, CollisionWorld};
+use mopl_core::{Contact, Iso3, ObjectPose, Rng, Robot, ValidationOptions, Vec3, validate};
 use mopl_robots::serial::MEKA_TORSO_ARM_URDF;
 use mopl_robots::{SerialChain, SerialChainParams};
-use nalgebra::{Unit, UnitQuaternion};
+use mopl_tests::{build, run, solved};
 use rand::SeedableRng;
 
 fn chain(params: SerialChainParams) -> SerialChain {
@@ -80,44 +80,66 @@ fn forward_kinematics_matches_hand_computed_poses() {
 }
 
 #[test]
-fn every_bottle_of_the_task_can_be_grasped_from_the_stance() {
-    // Standing at the table edge facing -x (the table frame of SCENARIOS.md), the palm level
-    // and facing the bottle from any side, fingers down.
-    let r = chain(SerialChainParams {
-        base: ([0.6, 0.0, -0.3], [0.0, 0.0, std::f64::consts::PI]),
-        ..SerialChainParams::default()
-    });
-    let ik = r.ik().expect("the chain offers IK");
-    let nominal = UnitQuaternion::from_euler_angles(0.0, std::f64::consts::FRAC_PI_2, 0.0);
+fn the_task_grasps_every_bottle_that_must_change_strips() {
+    // From the bundled scenario's stance, with its grasp: the two bottles on the upper strip
+    // (which only a carry can bring down) where they start, and every bottle at its goal while
+    // the others still stand at their starts; by IK from the start pose (30 tries, each with
+    // random restarts) and free of collisions. The lower strip's start may need a push first.
+    let b = build("meka_cleanup");
+    let p = &b.problem;
+    let grasp = mopl_primitives::GraspParams {
+        height: 0.08,
+        rpy: [0.0, std::f64::consts::FRAC_PI_2, 0.0],
+        ..Default::default()
+    };
+    let at_goal = |i: usize| {
+        let mut objects = p.start.objects.clone();
+        objects[i] = p.goal.objects[i].project(&objects[i]);
+        objects
+    };
+    let cases: Vec<(Vec<ObjectPose>, usize)> =
+        [(p.start.objects.clone(), 1), (p.start.objects.clone(), 2)]
+            .into_iter()
+            .chain((0..3).map(|i| (at_goal(i), i)))
+            .collect();
     let mut rng = Rng::seed_from_u64(1);
-    let bottles = [
-        (0.16, -0.35, 0.146),
-        (0.0, -0.2, 0.196),
-        (-0.1, 0.4, 0.196),
-        (0.13, -0.3, 0.146),
-        (0.13, -0.2, 0.146),
-        (0.13, -0.1, 0.146),
-    ];
-    let mid: Vec<f64> = r.limits().iter().map(|l| 0.5 * (l.min + l.max)).collect();
-    for b in bottles {
-        let goal = IkGoal {
-            position: Point3::new(b.0, b.1, b.2),
-            orientation: Orientation::FreeAbout {
-                axis: Unit::new_normalize(Vec3::z()),
-                nominal,
-            },
-        };
-        let q = (0..5)
-            .find_map(|_| ik.solve(&goal, &mid, &mut rng))
-            .unwrap_or_else(|| panic!("bottle at {b:?} out of reach"));
-        assert!(r.within_limits(&q, 1e-9));
-        let t = r.tool_pose(&q);
+    let mut links = vec![Iso3::identity(); p.robot.links().len()];
+    let ik = p.robot.ik().expect("the chain offers IK");
+    for (objects, i) in &cases {
+        let (objects, i) = (objects.as_slice(), *i);
+        let o = objects[i];
+        let allowed = CollisionWorld::allowed_pairs(&*p.robot, &Contact::Hold { object: i });
+        let free = (0..30).any(|_| {
+            ik.solve(&grasp.goal(&o), &p.start.robot, &mut rng)
+                .is_some_and(|q| {
+                    p.robot.link_poses(&q, &mut links);
+                    let scope = CheckScope {
+                        moving_objects: None,
+                        allowed: &allowed,
+                    };
+                    grasp.grasps(&p.robot.tool_pose(&q), &o)
+                        && p.world.first_contact(&links, objects, scope).is_none()
+                })
+        });
+        assert!(free, "{} at {o:?}: no free grasp", p.objects[i].name);
+    }
+}
+
+/// Seeds that solve within a few seconds (release build); most runs take longer, see
+/// BENCHMARKS.md.
+const SEEDS: [u64; 2] = [2, 5];
+
+#[test]
+fn meka_cleanup_solves_and_validates_for_several_seeds() {
+    let b = build("meka_cleanup");
+    for seed in SEEDS {
+        let plan = solved(&run(&b, seed), &format!("meka_cleanup seed {seed}"));
+        validate(&b.problem, &plan, &ValidationOptions::default())
+            .unwrap_or_else(|v| panic!("seed {seed}: {v}"));
+        let (_, _, transfers) = plan.primitive_counts();
         assert!(
-            (t.translation.vector - goal.position.coords).norm() < 1e-4,
-            "{b:?}"
+            transfers >= 2,
+            "seed {seed}: both bottles on the upper strip come down in the hand"
         );
-        // The palm stays level: its normal horizontal, the fingers straight down.
-        assert!((t.rotation * Vec3::z()).z.abs() < 1e-3, "{b:?}");
-        assert!((t.rotation * Vec3::x() - Vec3::new(0.0, 0.0, -1.0)).norm() < 1e-3);
     }
 }
