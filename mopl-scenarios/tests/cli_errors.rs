@@ -111,7 +111,7 @@ fn missing_scenario_file_lists_the_bundled_ones() {
         &mopl(&["plan", p]),
         &format!(
             "`{p}` is neither a bundled scenario nor an existing file; bundled scenarios: \
-             `mobile_blocked`, `mobile_blocked_3`, `kuka_table` or `kuka_cabinet`"
+             `mobile_blocked`, `mobile_blocked_3`, `kuka_table`, `kuka_cabinet` or `meka_cleanup`"
         ),
     );
 }

@@ -318,7 +318,8 @@ fn missing_file_lists_bundled_scenarios() {
     assert_eq!(
         e.to_string(),
         "`no/such/scenario.ron` is neither a bundled scenario nor an existing file; bundled \
-         scenarios: `mobile_blocked`, `mobile_blocked_3`, `kuka_table` or `kuka_cabinet`"
+         scenarios: `mobile_blocked`, `mobile_blocked_3`, `kuka_table`, `kuka_cabinet` or \
+         `meka_cleanup`"
     );
     assert!(e.location().is_none());
 }
