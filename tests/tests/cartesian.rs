@@ -4,13 +4,26 @@
 //! grows; with the turn about the vertical left free, the tool keeps its tilt.
 
 use mopl_core::robot::{IkGoal, Orientation};
-use mopl_core::{Iso3, Point3, PropagateCtx, Rng, Vec3};
+use mopl_core::{Iso3, Point3, PropagateCtx, Rng, Robot, Vec3};
 use mopl_primitives::CartesianParams;
 use mopl_primitives::cartesian::{follow, interpolate, max_joint_delta, points, pose_goal};
 use mopl_tests::build;
 use nalgebra::Translation3;
 use proptest::prelude::*;
 use rand::SeedableRng;
+
+/// Settings of both laws: IK every 2 cm, joint steps up to 0.04, the middle within 0.1 mm.
+const PARAMS: CartesianParams = CartesianParams {
+    step: 0.02,
+    max_joint_step: 0.04,
+    max_deviation: 1e-4,
+};
+
+/// The tool's pose at `q` and that pose moved by `d`.
+fn line(robot: &dyn Robot, q: &[f64], d: [f64; 3]) -> (Iso3, Iso3) {
+    let t0 = robot.tool_pose(q);
+    (t0, Translation3::new(d[0], d[1], d[2]) * t0)
+}
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(48))]
@@ -23,22 +36,20 @@ proptest! {
         let b = build("kuka_table");
         let p = &b.problem;
         let robot = &*p.robot;
-        let params = CartesianParams { step: 0.02, max_joint_step: 0.04, max_deviation: 1e-4 };
-        let t0 = robot.tool_pose(&q);
-        let t1: Iso3 = Translation3::new(d[0], d[1], d[2]) * t0;
+        let (t0, t1) = line(robot, &q, d);
         let mut rng = Rng::seed_from_u64(seed);
         let mut ctx = PropagateCtx::new(p, &mut rng);
-        let n = points(&t0, &t1, &params);
-        let path = follow(&mut ctx, &q, n, &params, |s| pose_goal(&interpolate(&t0, &t1, s)));
+        let n = points(&t0, &t1, &PARAMS);
+        let path = follow(&mut ctx, &q, n, &PARAMS, |s| pose_goal(&interpolate(&t0, &t1, s)));
         let mut last_s = 0.0;
         let mut last_q = q.clone();
         for (s, qk) in &path {
             prop_assert!(*s > last_s && *s <= 1.0);
-            prop_assert!(max_joint_delta(&last_q, qk) <= params.max_joint_step);
+            prop_assert!(max_joint_delta(&last_q, qk) <= PARAMS.max_joint_step);
             let mid: Vec<f64> = last_q.iter().zip(qk).map(|(a, b)| 0.5 * (a + b)).collect();
             let (at, want) = (robot.tool_pose(&mid), interpolate(&t0, &t1, 0.5 * (last_s + s)));
-            prop_assert!((at.translation.vector - want.translation.vector).norm() <= params.max_deviation);
-            prop_assert!(at.rotation.angle_to(&want.rotation) <= params.max_deviation);
+            prop_assert!((at.translation.vector - want.translation.vector).norm() <= PARAMS.max_deviation);
+            prop_assert!(at.rotation.angle_to(&want.rotation) <= PARAMS.max_deviation);
             prop_assert!(robot.within_limits(qk, 0.0));
             let want = interpolate(&t0, &t1, *s);
             let got = robot.tool_pose(qk);
@@ -58,25 +69,23 @@ proptest! {
         let b = build("kuka_table");
         let p = &b.problem;
         let robot = &*p.robot;
-        let params = CartesianParams { step: 0.02, max_joint_step: 0.04, max_deviation: 1e-4 };
-        let t0 = robot.tool_pose(&q);
-        let t1: Iso3 = Translation3::new(d[0], d[1], d[2]) * t0;
+        let (t0, t1) = line(robot, &q, d);
         let goal = |s: f64| IkGoal {
             position: Point3::from(interpolate(&t0, &t1, s).translation.vector),
             orientation: Orientation::FreeAbout { axis: Vec3::z_axis(), nominal: t0.rotation },
         };
         let mut rng = Rng::seed_from_u64(seed);
         let mut ctx = PropagateCtx::new(p, &mut rng);
-        let path = follow(&mut ctx, &q, points(&t0, &t1, &params), &params, goal);
+        let path = follow(&mut ctx, &q, points(&t0, &t1, &PARAMS), &PARAMS, goal);
         let (mut last_s, mut last_q) = (0.0, q.clone());
         for (s, qk) in &path {
             prop_assert!(*s > last_s && *s <= 1.0);
-            prop_assert!(max_joint_delta(&last_q, qk) <= params.max_joint_step);
+            prop_assert!(max_joint_delta(&last_q, qk) <= PARAMS.max_joint_step);
             let (off, tilt) = goal(*s).error(&robot.tool_pose(qk));
             prop_assert!(off < 1e-5 && tilt < 1e-5, "off {off:e}, tilt {tilt:e}");
             let mid: Vec<f64> = last_q.iter().zip(qk).map(|(a, b)| 0.5 * (a + b)).collect();
             let (off, tilt) = goal(0.5 * (last_s + s)).error(&robot.tool_pose(&mid));
-            prop_assert!(off <= params.max_deviation && tilt <= params.max_deviation);
+            prop_assert!(off <= PARAMS.max_deviation && tilt <= PARAMS.max_deviation);
             // Only a turn about the vertical is free: every tool axis keeps its height.
             let r = robot.tool_pose(qk).rotation;
             for axis in [Vec3::x(), Vec3::y(), Vec3::z()] {
