@@ -63,6 +63,12 @@ pub struct IkGoal {
     pub orientation: Orientation,
 }
 
+/// The swing of rotation `r` away from `axis`: the angle by which it tilts the axis (rad). A
+/// pure twist about the axis has none.
+pub fn swing(r: &nalgebra::UnitQuaternion<f64>, axis: &nalgebra::Unit<Vec3>) -> f64 {
+    (r * axis.into_inner()).dot(axis).clamp(-1.0, 1.0).acos()
+}
+
 impl IkGoal {
     /// How far the tool pose `tool` is from meeting the goal: the distance of its origin from
     /// the goal's position (m) and its turn from the nearest acceptable orientation (rad).
@@ -73,8 +79,7 @@ impl IkGoal {
             Orientation::Free => 0.0,
             Orientation::Fixed(r) => tool.rotation.angle_to(&r),
             Orientation::FreeAbout { axis, nominal } => {
-                let moved = (tool.rotation * nominal.inverse()) * axis.into_inner();
-                moved.dot(&axis).clamp(-1.0, 1.0).acos()
+                swing(&(tool.rotation * nominal.inverse()), &axis)
             }
         };
         (dp, angle)

@@ -809,8 +809,10 @@ impl Validator<'_> {
                 let offset = (now.translation.vector - grasp.translation.vector).norm();
                 let angle = if p.objects[i].shape.is_round() {
                     // The hand may twist about a round object's axis: only a tilt slips.
-                    let z = (grasp.rotation.inverse() * now.rotation) * crate::Vec3::z();
-                    z.z.clamp(-1.0, 1.0).acos()
+                    crate::robot::swing(
+                        &(grasp.rotation.inverse() * now.rotation),
+                        &crate::Vec3::z_axis(),
+                    )
                 } else {
                     grasp.rotation.angle_to(&now.rotation)
                 };

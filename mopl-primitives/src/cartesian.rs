@@ -100,6 +100,9 @@ pub fn follow(
     let mut guess = q0.to_vec();
     let mut mid = q0.to_vec();
     let robot = &*ctx.problem.robot;
+    // The tool's turn at the last point kept, and at the candidate point.
+    let mut last_turn = robot.tool_pose(q0).rotation;
+    let mut turn_at_next = last_turn;
     while s < 1.0 {
         let next = if s + ds > 1.0 - 1e-12 { 1.0 } else { s + ds };
         let last = out.last().map_or(q0, |(_, q)| q.as_slice());
@@ -123,10 +126,8 @@ pub fn follow(
                 // bounds a free turn's wobble as well as a fixed one's).
                 let at = robot.tool_pose(&mid);
                 let (off, turn) = goal(0.5 * (s + next)).error(&at);
-                let halfway = robot
-                    .tool_pose(last)
-                    .rotation
-                    .slerp(&robot.tool_pose(q).rotation, 0.5);
+                turn_at_next = robot.tool_pose(q).rotation;
+                let halfway = last_turn.slerp(&turn_at_next, 0.5);
                 off <= p.max_deviation
                     && turn <= p.max_deviation
                     && at.rotation.angle_to(&halfway) <= p.max_deviation
@@ -137,6 +138,7 @@ pub fn follow(
                 // other point where the joints move fast.
                 out.push((next, q));
                 s = next;
+                last_turn = turn_at_next;
             }
             None if halvings < MAX_HALVINGS => {
                 halvings += 1;

@@ -55,6 +55,19 @@ pub fn solved(outcome: &Outcome, what: &str) -> Trajectory {
     }
 }
 
+/// The plan of run `seed` of `built`, which must solve and pass the independent validator;
+/// panics naming `what` otherwise.
+pub fn solved_valid(built: &Built, seed: u64, what: &str) -> Trajectory {
+    let plan = solved(&run(built, seed), what);
+    mopl_core::validate(
+        &built.problem,
+        &plan,
+        &mopl_core::ValidationOptions::default(),
+    )
+    .unwrap_or_else(|v| panic!("{what}: {v}"));
+    plan
+}
+
 /// The repository's root directory (this package lives in its `tests/` folder).
 pub fn repo_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))

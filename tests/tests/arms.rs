@@ -2,16 +2,14 @@
 //! accepted by the independent validator; on the table each cylinder is carried, into the
 //! cabinet each is pushed.
 
-use mopl_core::{Contact, ValidationOptions, validate};
-use mopl_tests::{build, run, solved};
+use mopl_core::Contact;
+use mopl_tests::{build, solved_valid};
 
 #[test]
 fn kuka_table_solves_and_validates_for_several_seeds() {
     let b = build("kuka_table");
     for seed in 1..=3 {
-        let plan = solved(&run(&b, seed), &format!("kuka_table seed {seed}"));
-        validate(&b.problem, &plan, &ValidationOptions::default())
-            .unwrap_or_else(|v| panic!("seed {seed}: {v}"));
+        let plan = solved_valid(&b, seed, &format!("kuka_table seed {seed}"));
         let (_, _, transfers) = plan.primitive_counts();
         assert!(
             transfers >= 3,
@@ -24,9 +22,7 @@ fn kuka_table_solves_and_validates_for_several_seeds() {
 fn kuka_cabinet_solves_and_validates_for_several_seeds() {
     let b = build("kuka_cabinet");
     for seed in [5, 7] {
-        let plan = solved(&run(&b, seed), &format!("kuka_cabinet seed {seed}"));
-        validate(&b.problem, &plan, &ValidationOptions::default())
-            .unwrap_or_else(|v| panic!("seed {seed}: {v}"));
+        let plan = solved_valid(&b, seed, &format!("kuka_cabinet seed {seed}"));
         // No carry can lower an object into the cabinet: each cylinder's last move is a push.
         for object in 0..b.problem.objects.len() {
             let last = plan

@@ -3,9 +3,8 @@
 //! support — whose goal is free of the walls and boxes, and the smallest and largest scenes
 //! solve with plans the validator accepts.
 
-use mopl_core::{ValidationOptions, validate};
 use mopl_scenarios::generate::{MOBILE_BLOCKED_OBJECTS, mobile_blocked};
-use mopl_tests::{build_str, run, solved};
+use mopl_tests::{build_str, solved_valid};
 
 #[test]
 fn every_object_count_gives_a_valid_scene() {
@@ -44,8 +43,6 @@ fn the_smallest_and_largest_scenes_solve_and_validate() {
             &mobile_blocked(n).unwrap(),
             &format!("mobile_blocked_n{n}.ron"),
         );
-        let plan = solved(&run(&b, 1), &format!("{n} objects"));
-        validate(&b.problem, &plan, &ValidationOptions::default())
-            .unwrap_or_else(|v| panic!("{n} objects: {v}"));
+        solved_valid(&b, 1, &format!("{n} objects"));
     }
 }

@@ -3,10 +3,10 @@
 //! the task's bottles from its stance, and the task solved and validated for a few seeds.
 
 use mopl_core::collision::{CheckScope, CollisionWorld};
-use mopl_core::{Contact, Iso3, ObjectPose, Rng, Robot, ValidationOptions, Vec3, validate};
+use mopl_core::{Contact, Iso3, ObjectPose, Rng, Robot, Vec3};
 use mopl_robots::serial::MEKA_TORSO_ARM_URDF;
 use mopl_robots::{SerialChain, SerialChainParams};
-use mopl_tests::{build, run, solved};
+use mopl_tests::{build, solved_valid};
 use rand::SeedableRng;
 
 fn chain(params: SerialChainParams) -> SerialChain {
@@ -133,9 +133,7 @@ const SEEDS: [u64; 2] = [2, 5];
 fn meka_cleanup_solves_and_validates_for_several_seeds() {
     let b = build("meka_cleanup");
     for seed in SEEDS {
-        let plan = solved(&run(&b, seed), &format!("meka_cleanup seed {seed}"));
-        validate(&b.problem, &plan, &ValidationOptions::default())
-            .unwrap_or_else(|v| panic!("seed {seed}: {v}"));
+        let plan = solved_valid(&b, seed, &format!("meka_cleanup seed {seed}"));
         let (_, _, transfers) = plan.primitive_counts();
         assert!(
             transfers >= 2,
