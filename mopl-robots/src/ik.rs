@@ -65,6 +65,11 @@ pub struct DlsParams {
     pub null_space_gain: f64,
     /// Attempts from uniformly sampled configurations after the warm start fails.
     pub restarts: usize,
+    /// Iterations of a search near the seed alone ([`DlsIk::near`]), which follows paths in
+    /// small steps: from a seed a step away, converging takes a few iterations (on the MEKA
+    /// task 99.9 % of such solves took at most 12), so a search still going after this many is
+    /// heading for a distant solution or none, and the path is better cut there.
+    pub near_iterations: usize,
 }
 
 impl Default for DlsParams {
@@ -77,6 +82,7 @@ impl Default for DlsParams {
             max_step: 30f64.to_radians(),
             null_space_gain: 0.1,
             restarts: 10,
+            near_iterations: 16,
         }
     }
 }
@@ -122,11 +128,13 @@ impl DlsIk {
         DlsIk { params }
     }
 
-    /// The same solver without random restarts: it searches from the seed only.
+    /// The same solver without random restarts and with [`DlsParams::near_iterations`]: it
+    /// searches from the seed only.
     pub fn near(&self) -> DlsIk {
         DlsIk {
             params: DlsParams {
                 restarts: 0,
+                max_iterations: self.params.near_iterations.min(self.params.max_iterations),
                 ..self.params
             },
         }
