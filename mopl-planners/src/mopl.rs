@@ -51,6 +51,13 @@ pub struct MoplParams {
     /// nearest-neighbour cost, while a fresh start solves quickly with high probability.
     /// `None` (the paper's algorithm) never restarts.
     pub restart_after: Option<u64>,
+    /// After the forward tree grows, connect by extending it towards the backward tree's
+    /// nearest vertex, rather than the backward tree towards the new vertex (Algorithm 1). The
+    /// motion planned is the same, but a forward extension keeps what it gets through when it
+    /// falls short, where a backward one, which must end exactly at its vertex, is all or
+    /// nothing. Helps where connecting means moving several objects in one chain (MEKA
+    /// CLEAN-UP: 5× fewer iterations); costs where connections are short (the KUKA tasks).
+    pub connect_forward: bool,
 }
 
 impl Default for MoplParams {
@@ -62,6 +69,7 @@ impl Default for MoplParams {
             nn: NnKind::Bucketed,
             random_goal_roots: true,
             restart_after: None,
+            connect_forward: false,
         }
     }
 }
@@ -237,7 +245,7 @@ impl<'a> Search<'a> {
                     added_any && complete && plan.reached,
                 )
             }
-            Direction::Backward => {
+            Direction::Backward => 'backward: {
                 // A backward motion is of use only whole, so a primitive application seen to
                 // collide is dropped at once and the next useful primitive tried (a push may
                 // get in where a carry collides). Discrete probes screen each application;
@@ -245,8 +253,12 @@ impl<'a> Search<'a> {
                 let Search {
                     problem, rng, ext, ..
                 } = self;
-                let mut ctx = PropagateCtx::new(problem, rng);
                 let checker = &mut ext.checker;
+                // The motion starts at the target: when that collides, planning it is wasted.
+                if !checker.free_all(target) {
+                    break 'backward (None, false);
+                }
+                let mut ctx = PropagateCtx::new(problem, rng);
                 let plan = esp::plan_checked(
                     problem,
                     target,
@@ -303,6 +315,27 @@ impl<'a> Search<'a> {
         }
         match self.extend(tree, at, target, false, Phase::Connect) {
             (Some(v), true) => Some(v),
+            _ => None,
+        }
+    }
+
+    /// The forward tree's side of connecting at its new vertex `v`: it extends from `v` towards
+    /// the nearest vertex of the backward tree `bwd`, keeping what it gets through when it falls
+    /// short. The pair of vertices (forward, backward) that met.
+    fn connect_forward(
+        &mut self,
+        fwd: &mut Tree,
+        v: usize,
+        bwd: &mut Tree,
+    ) -> Option<(usize, usize)> {
+        let q = self.query(Sample::full(&fwd.configs[v]), Direction::Backward);
+        let w = self.nearest(bwd, &q)?;
+        if bwd.configs[w] == fwd.configs[v] {
+            return Some((v, w));
+        }
+        let target = bwd.configs[w].clone();
+        match self.extend(fwd, v, &target, false, Phase::Connect) {
+            (Some(u), true) => Some((u, w)),
             _ => None,
         }
     }
@@ -409,8 +442,13 @@ impl Planner for Mopl {
                     found = Some(assemble(&fwd.path_edges(v)));
                     break;
                 }
-                if let Some(w) = s.connect(b, &target) {
-                    let (fv, bv) = if forward_active { (v, w) } else { (w, v) };
+                let met = if forward_active && self.p.connect_forward {
+                    s.connect_forward(a, v, b)
+                } else {
+                    s.connect(b, &target)
+                        .map(|w| if forward_active { (v, w) } else { (w, v) })
+                };
+                if let Some((fv, bv)) = met {
                     let mut edges = fwd.path_edges(fv);
                     edges.extend(bwd.path_edges(bv));
                     found = Some(assemble(&edges));

@@ -93,6 +93,19 @@ fn run(seed: u64, nn: NnKind) -> mopl_core::Outcome {
 }
 
 fn run_on(problem: &Problem, seed: u64, nn: NnKind) -> mopl_core::Outcome {
+    run_with(
+        problem,
+        seed,
+        MoplParams {
+            nn,
+            max_chain: 12,
+            random_goal_roots: false,
+            ..Default::default()
+        },
+    )
+}
+
+fn run_with(problem: &Problem, seed: u64, params: MoplParams) -> mopl_core::Outcome {
     let sampler = MoplSampler::new(
         "mopl",
         MoplSamplerParams {
@@ -119,16 +132,7 @@ fn run_on(problem: &Problem, seed: u64, nn: NnKind) -> mopl_core::Outcome {
         },
     )
     .unwrap();
-    let planner = Mopl::new(
-        "mopl",
-        MoplParams {
-            nn,
-            max_chain: 12,
-            random_goal_roots: false,
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    let planner = Mopl::new("mopl", params).unwrap();
     planner.plan(&PlanContext {
         problem,
         sampler: &sampler,
@@ -162,6 +166,29 @@ fn solves_mobile_blocked() {
         let end = t.end().unwrap();
         assert!((end.objects[2].x + 0.9).abs() < 1e-6);
         eprintln!("seed {seed}: {:?}", o.stats);
+    }
+}
+
+#[test]
+fn connecting_from_the_forward_tree_gives_valid_plans() {
+    let problem = mobile_blocked();
+    for seed in [1, 7, 16] {
+        let params = MoplParams {
+            max_chain: 12,
+            random_goal_roots: false,
+            connect_forward: true,
+            ..Default::default()
+        };
+        let o = run_with(&problem, seed, params);
+        assert!(o.solved(), "seed {seed}: {:?} {:?}", o.kind, o.stats);
+        let t = o.trajectory.unwrap();
+        if let Err(v) = mopl_core::validate(&problem, &t, &Default::default()) {
+            panic!("seed {seed}: invalid plan: {v}");
+        }
+        assert!(problem.goal.contains(t.end().unwrap()), "seed {seed}");
+        // The other way of connecting grows other trees from the same random stream.
+        let paper = run(seed, NnKind::Bucketed);
+        assert_ne!(o.stats.iterations, paper.stats.iterations, "seed {seed}");
     }
 }
 

@@ -125,19 +125,22 @@ fn the_task_grasps_every_bottle_that_must_change_strips() {
     }
 }
 
-/// Seeds that solve within a few seconds (release build); most runs take longer, see
-/// BENCHMARKS.md.
-const SEEDS: [u64; 2] = [2, 5];
+/// Seeds that solve within a few seconds (release build: 1.8 s and 2.6 s); the mean is about
+/// 9 s, see BENCHMARKS.md. In seed 14's plan the palm pushes a bottle it has just placed.
+const SEEDS: [u64; 2] = [5, 14];
 
 #[test]
 fn meka_cleanup_solves_and_validates_for_several_seeds() {
     let b = build("meka_cleanup");
+    let mut pushes = 0;
     for seed in SEEDS {
         let plan = solved_valid(&b, seed, &format!("meka_cleanup seed {seed}"));
-        let (_, _, transfers) = plan.primitive_counts();
+        let (_, pushed, transfers) = plan.primitive_counts();
         assert!(
             transfers >= 2,
             "seed {seed}: both bottles on the upper strip come down in the hand"
         );
+        pushes += pushed;
     }
+    assert!(pushes > 0, "a plan of seeds {SEEDS:?} pushes a bottle");
 }
