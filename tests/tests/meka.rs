@@ -125,9 +125,9 @@ fn the_task_grasps_every_bottle_that_must_change_strips() {
     }
 }
 
-/// Seeds that solve within a few seconds (release build: 1.8 s and 2.6 s); the mean is about
-/// 9 s, see BENCHMARKS.md. In seed 14's plan the palm pushes a bottle it has just placed.
-const SEEDS: [u64; 2] = [5, 14];
+/// Seeds that solve within a few seconds (release build: 1.8 s, 2.6 s and 2.0 s); the mean is
+/// about 9 s, see BENCHMARKS.md. In seed 14's plan the palm pushes a bottle it has just placed.
+const SEEDS: [u64; 3] = [5, 14, 28];
 
 #[test]
 fn meka_cleanup_solves_and_validates_for_several_seeds() {
