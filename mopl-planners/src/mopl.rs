@@ -255,7 +255,8 @@ impl<'a> Search<'a> {
                 } = self;
                 let checker = &mut ext.checker;
                 // The motion starts at the target: when that collides, planning it is wasted.
-                if !checker.free_all(target) {
+                // (A connection's target is a forward-tree vertex, free already.)
+                if phase == Phase::Propagate && !checker.free_all(target) {
                     break 'backward (None, false);
                 }
                 let mut ctx = PropagateCtx::new(problem, rng);
@@ -333,8 +334,7 @@ impl<'a> Search<'a> {
         if bwd.configs[w] == fwd.configs[v] {
             return Some((v, w));
         }
-        let target = bwd.configs[w].clone();
-        match self.extend(fwd, v, &target, false, Phase::Connect) {
+        match self.extend(fwd, v, &bwd.configs[w], false, Phase::Connect) {
             (Some(u), true) => Some((u, w)),
             _ => None,
         }
