@@ -3,8 +3,8 @@
 # scenarios that mopl bundles, with the paper's timeouts, beside the paper's figures — and the
 # scaling study (MOBILE BLOCKED with 2, 4, 6 and 8 objects, chart in docs/scaling.svg).
 #
-#   scripts/table1.sh            200 runs per scenario, as the paper (about 25 minutes on
-#                                2 cores, MEKA CLEAN-UP 15 of them), 100 per scaling scene
+#   scripts/table1.sh            200 runs per scenario, as the paper (about 20 minutes on
+#                                2 cores, KUKA CABINET most of them), 100 per scaling scene
 #   RUNS=20 MEKA_RUNS=10 SCALING_RUNS=20 scripts/table1.sh     a quicker look
 #
 # Run it on a quiet machine from a clean build: the figures are wall-clock times.
@@ -94,15 +94,19 @@ HEADER
   5000 fruitless iterations.
 - **MEKA CLEAN-UP:** a Meka-like torso and arm written from SCENARIOS.md (10 joints with its
   limits, 0.28 m upper arm and forearm, a palm plate with two fingers, boxes and cylinders as
-  collision shapes). The counter, shelf and wall are ours, and so is the stance: the elbow's
-  45° range leaves the hand a thin shell of reach, and the stance was chosen by a sweep so that
-  every start and goal can be grasped. So in our scene no bottle *needs* a push: plans carry
-  every bottle that changes strips, and the palm pushes a bottle in some of them (8 plans of
-  seeds 1-30), the back of the hand in none. Collision resolution 2° (the
-  original: 0.005), extend step 0.2 (the original: 0.1), and a restart after 2000 fruitless
-  iterations. Two settings of ours do most of the work: the metric charges 10 per bottle out
-  of place (the default 0.6), and the forward tree does the connecting (`connect_forward`),
-  so it keeps the part of a multi-bottle connection that gets through.
+  collision shapes). The task plans with every joint range widened by 15 % at both ends, as
+  SCENARIOS.md says the original samples "15 % past these": within the limits as given, the
+  elbow's 45° leaves the hand a thin shell of reach in which no push with the back of the hand
+  moves a bottle towards its goal. The counter, shelf and wall are ours, and so is the stance,
+  chosen by a sweep so that every start and goal can be grasped. As in the paper's Fig. 4,
+  nearly every plan pushes the bottle on the lower strip to its goal with the back of the
+  hand and carries the two from the upper strip; the palm pushes a bottle along the lower
+  strip in some plans (7 of seeds 1-40). Both pushes hold the hand 8 cm above the bottle's
+  centre. Collision resolution 2° (the original: 0.005), extend step 0.2 (the original: 0.1),
+  and a restart after 2000 fruitless iterations. Two settings of ours do much of the work: the
+  metric charges 10 per bottle out of place (the default 0.6), and the forward tree does the
+  connecting (`connect_forward`), so it keeps the part of a multi-bottle connection that gets
+  through.
 NOTES
     cat <<SCALING
 

@@ -69,6 +69,11 @@ pub struct SerialChainParams {
     /// How collision meshes become convex shapes (one hull, or convex pieces).
     #[serde(default)]
     pub meshes: MeshParams,
+    /// Widens every revolute and prismatic joint's range by this fraction of its span at both
+    /// ends (0: the URDF's limits). For a model whose published limits its original planner
+    /// itself overstepped, such as MEKA CLEAN-UP's "samples 15 % past these".
+    #[serde(default)]
+    pub limit_margin: f64,
 }
 
 fn default_skip() -> usize {
@@ -86,6 +91,7 @@ impl Default for SerialChainParams {
             self_collision_skip: default_skip(),
             ik: DlsParams::default(),
             meshes: MeshParams::default(),
+            limit_margin: 0.0,
         }
     }
 }
@@ -305,6 +311,12 @@ impl SerialChain {
         params: SerialChainParams,
     ) -> Result<SerialChain, RobotError> {
         params.meshes.check().map_err(RobotError::BadParams)?;
+        if !(params.limit_margin.is_finite() && params.limit_margin >= 0.0) {
+            return Err(RobotError::BadParams(format!(
+                "limit_margin must be a finite fraction of at least 0, not {}",
+                params.limit_margin
+            )));
+        }
         check_joint_types(text)?;
         let urdf = urdf_rs::read_from_string(text).map_err(|e| RobotError::UrdfParse {
             reason: e.to_string(),
@@ -508,7 +520,7 @@ impl SerialChain {
             let norm = axis.norm();
             if motion != Motion::Fixed {
                 positive(format!("joint `{}`: axis length", j.name), norm)?;
-                let (min, max) = if j.joint_type == urdf_rs::JointType::Continuous {
+                let (mut min, mut max) = if j.joint_type == urdf_rs::JointType::Continuous {
                     (-std::f64::consts::PI, std::f64::consts::PI)
                 } else {
                     (j.limit.lower, j.limit.upper)
@@ -519,6 +531,11 @@ impl SerialChain {
                         min,
                         max,
                     });
+                }
+                // A continuous joint's one turn already covers every orientation.
+                if j.joint_type != urdf_rs::JointType::Continuous {
+                    let widen = params.limit_margin * (max - min);
+                    (min, max) = (min - widen, max + widen);
                 }
                 dof_joint.push(joints.len());
                 limits.push(JointLimit { min, max });
@@ -1032,6 +1049,44 @@ mod tests {
         let text = two("revolute", "revolute", "")
             .replace(r#"lower="-1" upper="1""#, r#"lower="1" upper="-1""#);
         assert!(matches!(err(&text, d()), RobotError::BadLimits { .. }));
+    }
+
+    #[test]
+    fn limit_margin_widens_bounded_joints_only() {
+        // j1 revolute [-3, 3]; j2 made continuous, which keeps its one turn.
+        let text = PLANAR.replacen(
+            r#"name="j2" type="revolute""#,
+            r#"name="j2" type="continuous""#,
+            1,
+        );
+        let with = |limit_margin| {
+            SerialChain::from_urdf_str(
+                &text,
+                None,
+                SerialChainParams {
+                    limit_margin,
+                    ..SerialChainParams::default()
+                },
+            )
+        };
+        let r = with(0.15).unwrap();
+        let l = Robot::limits(&r);
+        assert!(
+            (l[0].min + 3.9).abs() < 1e-12 && (l[0].max - 3.9).abs() < 1e-12,
+            "{l:?}"
+        );
+        assert_eq!(
+            (l[1].min, l[1].max),
+            (-std::f64::consts::PI, std::f64::consts::PI)
+        );
+        assert_eq!(Robot::limits(&with(0.0).unwrap())[0].max, 3.0);
+        for bad in [-0.1, f64::NAN, f64::INFINITY] {
+            let e = with(bad).unwrap_err();
+            assert!(
+                matches!(&e, RobotError::BadParams(m) if m.contains("limit_margin")),
+                "{e}"
+            );
+        }
     }
 
     #[test]

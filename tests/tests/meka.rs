@@ -1,6 +1,7 @@
 //! The bundled humanoid torso and arm (`meka_torso_arm`) and its task MEKA CLEAN-UP: the joints
 //! and limits of SCENARIOS.md, forward kinematics against hand-computed poses, free grasps of
-//! the task's bottles from its stance, and the task solved and validated for a few seeds.
+//! the task's bottles from its stance, the 15 % wider limits the task plans with, and the task
+//! solved and validated for a few seeds, pushing with the palm and the back of the hand.
 
 use mopl_core::collision::{CheckScope, CollisionWorld};
 use mopl_core::{Contact, Iso3, ObjectPose, Rng, Robot, Vec3};
@@ -45,6 +46,17 @@ fn joints_and_limits_are_those_of_scenarios_md() {
             (-60.0, 60.0),
         ]
     );
+}
+
+#[test]
+fn the_task_widens_the_limits_by_15_percent_as_the_original_samples() {
+    let nominal = chain(SerialChainParams::default());
+    let b = build("meka_cleanup");
+    for (n, w) in nominal.limits().iter().zip(b.problem.robot.limits()) {
+        let widen = 0.15 * n.span();
+        assert!((w.min - (n.min - widen)).abs() < 1e-12, "{n:?} → {w:?}");
+        assert!((w.max - (n.max + widen)).abs() < 1e-12, "{n:?} → {w:?}");
+    }
 }
 
 #[test]
@@ -125,22 +137,33 @@ fn the_task_grasps_every_bottle_that_must_change_strips() {
     }
 }
 
-/// Seeds that solve within a few seconds (release build: 1.8 s, 2.6 s and 2.0 s); the mean is
-/// about 9 s, see BENCHMARKS.md. In seed 14's plan the palm pushes a bottle it has just placed.
-const SEEDS: [u64; 3] = [5, 14, 28];
+/// Seeds that solve within a second or two (release build: 0.46 s, 1.28 s and 0.48 s); the
+/// mean is about 1.4 s, see BENCHMARKS.md. All three push the bottle on the lower strip to its
+/// goal with the back of the hand, as in the paper's Fig. 4; in seeds 13 and 26 the palm also
+/// pushes a bottle along the lower strip.
+const SEEDS: [u64; 3] = [3, 13, 26];
 
 #[test]
 fn meka_cleanup_solves_and_validates_for_several_seeds() {
     let b = build("meka_cleanup");
-    let mut pushes = 0;
+    let mut pushed_with = std::collections::BTreeSet::new();
     for seed in SEEDS {
         let plan = solved_valid(&b, seed, &format!("meka_cleanup seed {seed}"));
-        let (_, pushed, transfers) = plan.primitive_counts();
+        let (_, _, transfers) = plan.primitive_counts();
         assert!(
             transfers >= 2,
             "seed {seed}: both bottles on the upper strip come down in the hand"
         );
-        pushes += pushed;
+        pushed_with.extend(
+            plan.segments
+                .iter()
+                .filter(|s| matches!(s.contact, Contact::Push { .. }))
+                .map(|s| s.primitive.clone()),
+        );
     }
-    assert!(pushes > 0, "a plan of seeds {SEEDS:?} pushes a bottle");
+    assert_eq!(
+        pushed_with.into_iter().collect::<Vec<_>>(),
+        ["push_exterior", "push_interior"],
+        "the plans of seeds {SEEDS:?} push with the back of the hand and with the palm"
+    );
 }
