@@ -328,6 +328,10 @@ pub struct CheckScope<'a> {
     pub moving_objects: Option<&'a [usize]>,
     /// Pairs that are allowed to touch (for example the hand and a pushed object).
     pub allowed: &'a [(BodyId, BodyId)],
+    /// Test only this object's pairs — with the links, the obstacles and the other objects —
+    /// for a robot known to be free of everything else (RMR*'s shared roadmap is checked once
+    /// without the object). `moving_objects` is then not consulted.
+    pub only_object: Option<usize>,
 }
 
 impl CheckScope<'_> {
@@ -335,6 +339,7 @@ impl CheckScope<'_> {
     pub const ALL: CheckScope<'static> = CheckScope {
         moving_objects: None,
         allowed: &[],
+        only_object: None,
     };
 
     fn allows(&self, a: BodyId, b: BodyId) -> bool {
@@ -507,6 +512,68 @@ impl CollisionWorld {
             })
     }
 
+    /// The first body that one of the links `which` touches: an obstacle or an object (pairs in
+    /// `allowed` excepted). Other links are neither placed nor tested, so `link_poses` need only
+    /// be right for `which`. Counts one query. Serves quick rejections, such as a gripper's pose
+    /// tested before inverse kinematics is asked for the arm.
+    pub fn links_contact(
+        &self,
+        which: &[usize],
+        link_poses: &[Iso3],
+        objects: &[ObjectPose],
+        allowed: &[(BodyId, BodyId)],
+    ) -> Option<(BodyId, BodyId)> {
+        self.queries.fetch_add(1, Ordering::Relaxed);
+        let scope = CheckScope {
+            moving_objects: None,
+            allowed,
+            only_object: None,
+        };
+        let mut hit = None;
+        'links: for &l in which.iter().filter(|&&l| l < self.links.len()) {
+            let body = &self.links[l];
+            let me = Placed {
+                id: BodyId::Link(l),
+                body,
+                pose: link_poses[l],
+                centre: link_poses[l] * body.centre,
+            };
+            let near = |b: &Placed| {
+                let r = me.body.radius + b.body.radius;
+                (me.centre - b.centre).norm_squared() <= r * r && !scope.allows(me.id, b.id)
+            };
+            for (o, (ob, pose, centre)) in self.obstacles.iter().enumerate() {
+                let other = Placed {
+                    id: BodyId::Obstacle(o),
+                    body: ob,
+                    pose: *pose,
+                    centre: *centre,
+                };
+                if near(&other) && bodies_hit(&me, &other) {
+                    hit = Some((me.id, other.id));
+                    break 'links;
+                }
+            }
+            for (k, (body, at)) in self.objects.iter().zip(objects).enumerate() {
+                let pose = at.isometry();
+                let other = Placed {
+                    id: BodyId::Object(k),
+                    body,
+                    pose,
+                    centre: pose * body.centre,
+                };
+                if near(&other) && bodies_hit(&me, &other) {
+                    hit = Some((me.id, other.id));
+                    break 'links;
+                }
+            }
+        }
+        if hit.is_none() {
+            self.free.fetch_add(1, Ordering::Relaxed);
+        }
+        hit
+    }
+
     /// `first_contact(..).is_none()`.
     pub fn is_free(&self, link_poses: &[Iso3], objects: &[ObjectPose], scope: CheckScope) -> bool {
         self.first_contact(link_poses, objects, scope).is_none()
@@ -595,6 +662,19 @@ impl CollisionWorld {
                     return;
                 }
             };
+        }
+        if let Some(i) = scope.only_object.filter(|&i| i < n) {
+            let me = placed_object(i);
+            for l in 0..self.links.len().min(link_poses.len()) {
+                visit!(&placed_link(l), &me);
+            }
+            for o in 0..self.obstacles.len() {
+                visit!(&me, &placed_obstacle(o));
+            }
+            for o in (0..n).filter(|&o| o != i) {
+                visit!(&me, &placed_object(o));
+            }
+            return;
         }
         for l in 0..self.links.len().min(link_poses.len()) {
             let me = placed_link(l);

@@ -4,9 +4,11 @@
 use serde::{Deserialize, Serialize};
 
 use crate::Rng;
+use crate::Vec3;
 use crate::problem::Problem;
 use crate::sampler::Sampler;
 use crate::space::{Config, ObjectPose, Sample, angle_diff};
+use nalgebra::{Unit, UnitQuaternion};
 
 /// What the goal asks of one coordinate.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -47,17 +49,22 @@ impl CoordGoal {
     }
 }
 
-/// The goal of one object: x, y, z, yaw.
+/// The goal of one object: x, y, z, yaw, and which way up it must end.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ObjectGoal {
     /// Per coordinate: x, y, z, yaw.
     pub coords: [CoordGoal; 4],
+    /// An axis of the object's own frame that must point straight up (−z: bottom up), within
+    /// the goal tolerance as an angle; `None`: any way up.
+    #[serde(default)]
+    pub up: Option<Unit<Vec3>>,
 }
 
 impl ObjectGoal {
     /// Any pose at all.
     pub const FREE: ObjectGoal = ObjectGoal {
         coords: [CoordGoal::Free; 4],
+        up: None,
     };
 
     /// A fixed position with free yaw.
@@ -69,12 +76,22 @@ impl ObjectGoal {
                 CoordGoal::Fixed(z),
                 CoordGoal::Free,
             ],
+            up: None,
         }
     }
 
-    /// True when no coordinate is constrained.
+    /// True when nothing is constrained.
     pub fn is_free(&self) -> bool {
-        self.coords.iter().all(|c| matches!(c, CoordGoal::Free))
+        self.up.is_none() && self.coords.iter().all(|c| matches!(c, CoordGoal::Free))
+    }
+
+    /// The angle (rad) between the object's `up` axis at `p` and the vertical; 0 without one.
+    pub fn tilt(&self, p: &ObjectPose) -> f64 {
+        self.up.map_or(0.0, |up| {
+            // By atan2: acos near ±1 would lose half the digits.
+            let a = p.rotation() * up;
+            a.x.hypot(a.y).atan2(a.z)
+        })
     }
 
     /// Does `p` satisfy this goal?
@@ -85,16 +102,36 @@ impl ObjectGoal {
             .zip(v)
             .enumerate()
             .all(|(i, (c, v))| c.accepts(v, tol, i == 3))
+            && self.tilt(p) <= tol
     }
 
-    /// The goal pose nearest to `p`.
+    /// The goal pose nearest to `p`: the coordinates projected, then the object turned by the
+    /// least rotation that brings its `up` axis upright.
     pub fn project(&self, p: &ObjectPose) -> ObjectPose {
-        ObjectPose::new(
-            self.coords[0].project(p.x),
-            self.coords[1].project(p.y),
-            self.coords[2].project(p.z),
-            self.coords[3].project(p.yaw),
-        )
+        let mut q = ObjectPose {
+            x: self.coords[0].project(p.x),
+            y: self.coords[1].project(p.y),
+            z: self.coords[2].project(p.z),
+            yaw: self.coords[3].project(p.yaw),
+            ..*p
+        };
+        if let Some(up) = self.up {
+            let r = q.rotation();
+            let now = r * up;
+            // Upside down, any horizontal axis is a least turn: x is taken.
+            let fix = UnitQuaternion::rotation_between(&now, &Vec3::z()).unwrap_or_else(|| {
+                UnitQuaternion::from_axis_angle(&Vec3::x_axis(), std::f64::consts::PI)
+            });
+            let turned = ObjectPose::from_isometry(&crate::Iso3::from_parts(
+                nalgebra::Translation3::new(q.x, q.y, q.z),
+                fix * r,
+            ));
+            q = ObjectPose {
+                yaw: self.coords[3].project(turned.yaw),
+                ..turned
+            };
+        }
+        q
     }
 }
 
@@ -183,10 +220,30 @@ mod tests {
                 CoordGoal::Free,
                 CoordGoal::Free,
             ],
+            up: None,
         };
         let p = g.project(&ObjectPose::new(3.0, 3.0, 0.5, 0.2));
         assert!(g.accepts(&p, 1e-12));
         assert_eq!((p.x, p.y, p.z, p.yaw), (1.0, 1.0, 0.5, 0.2));
+    }
+
+    #[test]
+    fn bottom_up_accepts_a_flipped_object_and_projects_onto_it() {
+        let g = ObjectGoal {
+            up: Some(-Vec3::z_axis()),
+            ..ObjectGoal::FREE
+        };
+        let upright = ObjectPose::new(0.0, 0.0, 0.5, 0.3);
+        assert!(!g.accepts(&upright, 1e-9));
+        assert!((g.tilt(&upright) - std::f64::consts::PI).abs() < 1e-12);
+        let flip = UnitQuaternion::from_axis_angle(&Vec3::y_axis(), std::f64::consts::PI);
+        let flipped = upright.with_attitude(flip);
+        assert!(g.accepts(&flipped, 1e-9), "tilt {}", g.tilt(&flipped));
+        // A quarter turn on its side projects to bottom up, the centre kept.
+        let side = upright.with_attitude(UnitQuaternion::from_axis_angle(&Vec3::x_axis(), 1.2));
+        let p = g.project(&side);
+        assert!(g.accepts(&p, 1e-9), "tilt {}", g.tilt(&p));
+        assert_eq!((p.x, p.y, p.z), (0.0, 0.0, 0.5));
     }
 
     #[test]

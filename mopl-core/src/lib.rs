@@ -9,6 +9,7 @@
 pub mod collision;
 #[cfg(feature = "testing")]
 pub mod conformance;
+pub mod cost;
 pub mod error;
 pub mod goal;
 pub mod metric;

@@ -27,4 +27,16 @@ pub trait Planner: Send + Sync {
     /// Plans one run. The same context and seed give the same outcome, bit for bit (timing
     /// figures aside).
     fn plan(&self, ctx: &PlanContext) -> Outcome;
+    /// Can this planner take `problem` at all? Planners with demands on the task (RMR*
+    /// manipulates one cuboid) say so here, and scenario loading reports it as an error rather
+    /// than every run failing.
+    fn check(&self, problem: &Problem) -> Result<(), String> {
+        let _ = problem;
+        Ok(())
+    }
+    /// For planners that minimise [`path_cost`](crate::cost::path_cost): the cost of a change
+    /// of contact, so that a plan's claimed cost can be recomputed.
+    fn transition_cost(&self) -> Option<f64> {
+        None
+    }
 }

@@ -1,6 +1,7 @@
-//! The composed space X = R × O1 × … × On: configurations, samples with undefined subspaces,
-//! and straight-line interpolation whose endpoints are exact.
+//! The composed space X = R × O1 × … × On: object poses, configurations, samples with undefined
+//! subspaces, and straight-line interpolation whose endpoints are exact.
 
+use nalgebra::{Quaternion, UnitQuaternion};
 use serde::{Deserialize, Serialize};
 
 use crate::robot::JointLimit;
@@ -21,8 +22,16 @@ impl Space {
     }
 }
 
-/// The pose of one object: position of its centre and yaw about the world z axis.
-/// Objects stand upright on supports or are held upright, so four numbers suffice.
+/// The attitude of an object that stands as its shape is modelled.
+pub const UPRIGHT: UnitQuaternion<f64> =
+    UnitQuaternion::new_unchecked(Quaternion::new(1.0, 0.0, 0.0, 0.0));
+
+/// The pose of one object: position of its centre, yaw about the world z axis and, for an object
+/// not standing as modelled (a cube resting on another face, or held at a slant), its attitude.
+/// The rotation is `Rz(yaw) · attitude`; poses built from a rotation
+/// ([`ObjectPose::from_isometry`]) take the attitude with no turn about the vertical (the swing of
+/// a swing–twist split), so every rotation has one pose. Upright objects (every MOPL task) keep
+/// the identity attitude, which plan files leave out.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ObjectPose {
     /// Centre x (m).
@@ -33,12 +42,72 @@ pub struct ObjectPose {
     pub z: f64,
     /// Yaw about world z (rad).
     pub yaw: f64,
+    /// The object's own rotation, applied before the yaw; [`UPRIGHT`] for an upright object.
+    #[serde(default = "upright", skip_serializing_if = "is_identity")]
+    pub attitude: UnitQuaternion<f64>,
 }
 
+fn upright() -> UnitQuaternion<f64> {
+    UPRIGHT
+}
+
+fn is_identity(q: &UnitQuaternion<f64>) -> bool {
+    *q == UPRIGHT
+}
+
+/// Below this angle (rad) an attitude is taken for upright: it is rounding, not a tilt.
+const UPRIGHT_ANGLE: f64 = 1e-12;
+
 impl ObjectPose {
-    /// A pose from its four numbers.
+    /// An upright pose from its four numbers.
     pub const fn new(x: f64, y: f64, z: f64, yaw: f64) -> Self {
-        Self { x, y, z, yaw }
+        Self {
+            x,
+            y,
+            z,
+            yaw,
+            attitude: UPRIGHT,
+        }
+    }
+
+    /// The pose of an object whose frame is `iso`: the rotation split into a yaw about world z
+    /// and an attitude with no such turn (identity when `iso` only yaws).
+    pub fn from_isometry(iso: &crate::Iso3) -> ObjectPose {
+        let t = iso.translation.vector;
+        let q = iso.rotation.quaternion();
+        // Swing–twist about z: the twist is the quaternion's projection onto (w, k). A half turn
+        // about a horizontal axis has none, so its twist is taken as the identity.
+        let n = (q.w * q.w + q.k * q.k).sqrt();
+        let (yaw, twist) = if n > 1e-12 {
+            let twist = UnitQuaternion::new_unchecked(Quaternion::new(q.w / n, 0.0, 0.0, q.k / n));
+            (2.0 * q.k.atan2(q.w), twist)
+        } else {
+            (0.0, UPRIGHT)
+        };
+        let swing = twist.inverse() * iso.rotation;
+        let attitude = if swing.angle() < UPRIGHT_ANGLE {
+            UPRIGHT
+        } else {
+            swing
+        };
+        ObjectPose {
+            x: t.x,
+            y: t.y,
+            z: t.z,
+            yaw: angle_diff(yaw, 0.0),
+            attitude,
+        }
+    }
+
+    /// The same pose with another attitude.
+    pub fn with_attitude(self, attitude: UnitQuaternion<f64>) -> ObjectPose {
+        ObjectPose { attitude, ..self }
+    }
+
+    /// True when the object stands as modelled: only its yaw turns it.
+    #[inline]
+    pub fn is_upright(&self) -> bool {
+        is_identity(&self.attitude)
     }
 
     /// The centre as a point.
@@ -46,12 +115,29 @@ impl ObjectPose {
         crate::Point3::new(self.x, self.y, self.z)
     }
 
-    /// The pose as an isometry (rotation about z).
+    /// The object's rotation: `Rz(yaw) · attitude`.
+    pub fn rotation(&self) -> UnitQuaternion<f64> {
+        let yaw = UnitQuaternion::from_axis_angle(&crate::Vec3::z_axis(), self.yaw);
+        if self.is_upright() {
+            yaw
+        } else {
+            yaw * self.attitude
+        }
+    }
+
+    /// The pose as an isometry.
     pub fn isometry(&self) -> crate::Iso3 {
-        crate::Iso3::new(
-            crate::Vec3::new(self.x, self.y, self.z),
-            crate::Vec3::new(0.0, 0.0, self.yaw),
-        )
+        if self.is_upright() {
+            crate::Iso3::new(
+                crate::Vec3::new(self.x, self.y, self.z),
+                crate::Vec3::new(0.0, 0.0, self.yaw),
+            )
+        } else {
+            crate::Iso3::from_parts(
+                nalgebra::Translation3::new(self.x, self.y, self.z),
+                self.rotation(),
+            )
+        }
     }
 
     /// Euclidean distance between the centres.
@@ -60,13 +146,25 @@ impl ObjectPose {
             .sqrt()
     }
 
-    /// Largest coordinate difference (yaw as a wrapped angle).
+    /// The angle (rad) between the two poses' rotations.
+    pub fn turn_to(&self, other: &ObjectPose) -> f64 {
+        if self.is_upright() && other.is_upright() {
+            angle_diff(self.yaw, other.yaw).abs()
+        } else {
+            // From the relative turn's half-angle by atan2: acos of a dot product near 1 would
+            // give 1e-8 for one and the same rotation.
+            let d = self.rotation().inverse() * other.rotation();
+            2.0 * d.imag().norm().atan2(d.w.abs())
+        }
+    }
+
+    /// Largest coordinate difference; the rotations' difference counts as one angle.
     pub fn max_delta(&self, other: &ObjectPose) -> f64 {
         (self.x - other.x)
             .abs()
             .max((self.y - other.y).abs())
             .max((self.z - other.z).abs())
-            .max(angle_diff(self.yaw, other.yaw).abs())
+            .max(self.turn_to(other))
     }
 
     /// True when every coordinate differs by at most `eps`. On the nearest-neighbour hot path:
@@ -76,22 +174,43 @@ impl ObjectPose {
         (self.x - other.x).abs() <= eps
             && (self.y - other.y).abs() <= eps
             && (self.z - other.z).abs() <= eps
-            && ((self.yaw - other.yaw).abs() <= eps || angle_diff(self.yaw, other.yaw).abs() <= eps)
+            && if self.attitude == other.attitude {
+                // Upright, or tilted alike: the yaws alone can differ.
+                (self.yaw - other.yaw).abs() <= eps || angle_diff(self.yaw, other.yaw).abs() <= eps
+            } else {
+                self.turn_to(other) <= eps
+            }
     }
 
-    /// Linear interpolation; `t = 0` gives `self` and `t = 1` gives `to`, bit for bit.
+    /// Linear interpolation (the rotation along the shorter arc); `t = 0` gives `self` and
+    /// `t = 1` gives `to`, bit for bit.
     pub fn lerp(&self, to: &ObjectPose, t: f64) -> ObjectPose {
-        ObjectPose {
-            x: lerp(self.x, to.x, t),
-            y: lerp(self.y, to.y, t),
-            z: lerp(self.z, to.z, t),
-            yaw: lerp(self.yaw, self.yaw + angle_diff(to.yaw, self.yaw), t),
+        if t <= 0.0 {
+            return *self;
         }
-        .with_exact_end(to, t)
-    }
-
-    fn with_exact_end(self, to: &ObjectPose, t: f64) -> ObjectPose {
-        if t >= 1.0 { *to } else { self }
+        if t >= 1.0 {
+            return *to;
+        }
+        if self.is_upright() && to.is_upright() {
+            return ObjectPose::new(
+                lerp(self.x, to.x, t),
+                lerp(self.y, to.y, t),
+                lerp(self.z, to.z, t),
+                lerp(self.yaw, self.yaw + angle_diff(to.yaw, self.yaw), t),
+            );
+        }
+        let rotation = self
+            .rotation()
+            .try_slerp(&to.rotation(), t, 1e-12)
+            .unwrap_or_else(|| self.rotation());
+        ObjectPose::from_isometry(&crate::Iso3::from_parts(
+            nalgebra::Translation3::new(
+                lerp(self.x, to.x, t),
+                lerp(self.y, to.y, t),
+                lerp(self.z, to.z, t),
+            ),
+            rotation,
+        ))
     }
 }
 
@@ -295,6 +414,47 @@ mod tests {
             }
             // Moving along the line never overshoots the total change.
             prop_assert!(a.max_delta(&m) <= a.max_delta(&b) + 1e-12);
+        }
+
+        #[test]
+        fn poses_from_isometries_round_trip(
+            t in prop::array::uniform3(-2.0..2.0_f64),
+            axis in prop::array::uniform3(-1.0..1.0_f64),
+            angle in -3.1..3.1_f64,
+            yaw in -3.1..3.1_f64,
+        ) {
+            let v = crate::Vec3::from(axis);
+            prop_assume!(v.norm() > 1e-3);
+            let r = UnitQuaternion::from_axis_angle(&crate::Vec3::z_axis(), yaw)
+                * UnitQuaternion::from_axis_angle(&nalgebra::Unit::new_normalize(v), angle);
+            let iso = crate::Iso3::from_parts(nalgebra::Translation3::from(crate::Vec3::from(t)), r);
+            let p = ObjectPose::from_isometry(&iso);
+            let back = p.isometry();
+            prop_assert!((back.translation.vector - iso.translation.vector).norm() < 1e-12);
+            prop_assert!(back.rotation.angle_to(&iso.rotation) < 1e-9);
+            // The attitude has no turn about the vertical: the split is unique.
+            prop_assert!(p.attitude.quaternion().k.abs() < 1e-9);
+            // A pure yaw stays upright.
+            let flat = crate::Iso3::new(crate::Vec3::from(t), crate::Vec3::new(0.0, 0.0, yaw));
+            let f = ObjectPose::from_isometry(&flat);
+            prop_assert!(f.is_upright());
+            prop_assert!(angle_diff(f.yaw, yaw).abs() < 1e-12);
+        }
+
+        #[test]
+        fn tilted_interpolation_has_exact_ends_and_turns_monotonically(
+            a in -3.0..3.0_f64, b in -3.0..3.0_f64, s in 0.0..1.0_f64,
+        ) {
+            let p = ObjectPose::new(0.0, 0.0, 0.5, 0.2)
+                .with_attitude(UnitQuaternion::from_axis_angle(&crate::Vec3::x_axis(), a));
+            let q = ObjectPose::new(1.0, 0.0, 0.5, -0.4)
+                .with_attitude(UnitQuaternion::from_axis_angle(&crate::Vec3::y_axis(), b));
+            prop_assert_eq!(p.lerp(&q, 0.0), p);
+            prop_assert_eq!(p.lerp(&q, 1.0), q);
+            let m = p.lerp(&q, s);
+            prop_assert!(p.turn_to(&m) <= p.turn_to(&q) + 1e-9);
+            prop_assert!(p.max_delta(&m) <= p.max_delta(&q) + 1e-9);
+            prop_assert!(m.approx_eq(&m, 0.0));
         }
 
         #[test]

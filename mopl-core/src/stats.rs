@@ -46,6 +46,15 @@ pub struct PlanStats {
     /// attempts).
     #[serde(default)]
     pub restarts: u64,
+    /// Roadmap planners: building the roadmap (RMR*'s offline phase).
+    #[serde(default)]
+    pub roadmap_s: f64,
+    /// Roadmap planners: the query (docking, search, lazy checks, simplification).
+    #[serde(default)]
+    pub query_s: f64,
+    /// Planners that optimise: the returned path's cost, which the validator recomputes.
+    #[serde(default)]
+    pub cost: Option<f64>,
 }
 
 /// How a run ended.
@@ -59,6 +68,9 @@ pub enum OutcomeKind {
     IterationLimit,
     /// The vertex cap was reached.
     VertexLimit,
+    /// The planner searched everything it had built and found no plan (a roadmap that does not
+    /// join start and goal): infeasible as far as it knows.
+    Exhausted,
 }
 
 /// The result of a planning run: not an error when no plan was found.

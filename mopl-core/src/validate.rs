@@ -165,7 +165,7 @@ pub enum ViolationKind {
         object: String,
         /// Change of height (m).
         dz: f64,
-        /// Change of yaw (rad).
+        /// Turn (rad): of the yaw, or of the attitude where that is larger.
         dyaw: f64,
     },
     /// A pushed object leaves the straight line from its start to its end position.
@@ -290,7 +290,7 @@ impl fmt::Display for Violation {
             ),
             K::PushLeftPlane { object, dz, dyaw } => write!(
                 f,
-                "pushed `{object}` changes height by {dz:.3e} m and yaw by {dyaw:.3e} rad"
+                "pushed `{object}` changes height by {dz:.3e} m and turns by {dyaw:.3e} rad"
             ),
             K::PushOffLine { object, deviation } => write!(
                 f,
@@ -457,6 +457,8 @@ enum Mode {
         reached: f64,
         z: f64,
         yaw: f64,
+        /// A push turns nothing: the attitude stays too.
+        attitude: nalgebra::UnitQuaternion<f64>,
     },
     Hold {
         object: usize,
@@ -653,6 +655,7 @@ impl Validator<'_> {
                     reached: 0.0,
                     z: a.z,
                     yaw: a.yaw,
+                    attitude: a.attitude,
                 }
             }
             Contact::Hold { object } => Mode::Hold {
@@ -686,6 +689,7 @@ impl Validator<'_> {
         let scope = CheckScope {
             moving_objects: None,
             allowed: &self.allowed,
+            only_object: None,
         };
         let contact = if self.opts.check_collisions {
             p.world.first_contact(&self.links, &q.objects, scope)
@@ -718,13 +722,19 @@ impl Validator<'_> {
                 reached,
                 z,
                 yaw,
+                attitude,
             } => {
                 let i = *object;
                 let o = q.objects[i];
                 let name = || p.objects[i].name.clone();
                 // `problem.tolerance` is the problem's own "unchanged" tolerance: the Push
                 // primitive accepts goals whose height and yaw differ by that much.
-                let (dz, dyaw) = (o.z - *z, angle_diff(o.yaw, *yaw));
+                let (dz, dyaw) = (
+                    o.z - *z,
+                    angle_diff(o.yaw, *yaw)
+                        .abs()
+                        .max(o.attitude.angle_to(attitude)),
+                );
                 if dz.abs() > p.tolerance || dyaw.abs() > p.tolerance {
                     return Err(ViolationKind::PushLeftPlane {
                         object: name(),

@@ -167,6 +167,7 @@ mod collision {
         let scope = CheckScope {
             moving_objects: Some(&[]),
             allowed: &[],
+            only_object: None,
         };
         check(bencher, name, scope, true);
     }

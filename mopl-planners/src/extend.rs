@@ -56,6 +56,7 @@ impl<'a> Checker<'a> {
         CheckScope {
             moving_objects: Some(&scope.moving),
             allowed: &scope.allowed,
+            only_object: None,
         }
     }
 
@@ -92,8 +93,7 @@ impl<'a> Checker<'a> {
             .iter()
             .map(|&i| {
                 let (p, q) = (&a.objects[i], &b.objects[i]);
-                p.distance(q)
-                    + self.object_reach[i] * mopl_core::space::angle_diff(q.yaw, p.yaw).abs()
+                p.distance(q) + self.object_reach[i] * p.turn_to(q)
             })
             .fold(0.0, f64::max);
         let self_pairs = !self.problem.robot.self_collision_pairs().is_empty();

@@ -1,5 +1,6 @@
 //! Planners for mopl: `Mopl`, the bidirectional multi-modal RRT of Algorithm 1 (papers/mopl.txt),
-//! its summed metric and sampler, nearest-neighbour indexes and path shortcutting.
+//! its summed metric and sampler, nearest-neighbour indexes and path shortcutting; `RmrStar`, the
+//! asymptotically optimal manipulation roadmap of papers/rmr-star.txt.
 //!
 //! The key decision: the planner knows no primitive, robot or scenario format; it chains the
 //! problem's primitives through the empty-space planner and checks what they return against the
@@ -10,11 +11,13 @@ pub mod extend;
 pub mod metric;
 pub mod mopl;
 pub mod nn;
+pub mod rmr;
 pub mod sampler;
 pub mod shortcut;
 pub mod tree;
 
 pub use metric::{SummedMetric, SummedMetricParams};
 pub use mopl::{Mopl, MoplParams, NnKind};
+pub use rmr::{RmrStar, RmrStarParams};
 
 pub use sampler::{MoplSampler, MoplSamplerParams};

@@ -362,6 +362,16 @@ impl Planner for Mopl {
         &self.name
     }
 
+    fn check(&self, problem: &Problem) -> Result<(), String> {
+        if problem.primitives.is_empty() {
+            return Err(
+                "MOPL grows its trees with the scenario's primitives, and `primitives` lists none"
+                    .into(),
+            );
+        }
+        Ok(())
+    }
+
     fn plan(&self, ctx: &PlanContext) -> Outcome {
         let run = ctx.termination.start();
         let problem = ctx.problem;

@@ -103,7 +103,12 @@ impl MoplSampler {
                 lo
             };
         }
-        let pose = ObjectPose::new(c[0], c[1], c[2], problem.start.objects[i].yaw);
+        let pose = ObjectPose {
+            x: c[0],
+            y: c[1],
+            z: c[2],
+            ..problem.start.objects[i]
+        };
         let seed = self.robot(problem, rng);
         let mut ctx = PropagateCtx::new(problem, rng);
         problem
@@ -198,8 +203,8 @@ impl Sampler for MoplSampler {
             .collect()
     }
 
-    /// Uniform on a support surface chosen uniformly; height from the support, yaw kept from
-    /// the start (pushes cannot turn objects).
+    /// Uniform on a support surface chosen uniformly; height from the support, yaw and attitude
+    /// kept from the start (pushes cannot turn objects).
     fn object_pose(&self, problem: &Problem, i: usize, rng: &mut Rng) -> ObjectPose {
         let start = problem.start.objects[i];
         if problem.supports.is_empty() {
@@ -215,7 +220,12 @@ impl Sampler for MoplSampler {
         };
         let x = pick(rng, sup.x);
         let y = pick(rng, sup.y);
-        ObjectPose::new(x, y, sup.z, start.yaw)
+        ObjectPose {
+            x,
+            y,
+            z: sup.z,
+            ..start
+        }
     }
 }
 

@@ -135,7 +135,10 @@ impl Primitive for Pickup {
             &t_up,
             &g.cartesian,
             |s, q| {
-                let up = ObjectPose::new(obj.x, obj.y, obj.z + s * g.lift, obj.yaw);
+                let up = ObjectPose {
+                    z: obj.z + s * g.lift,
+                    ..obj
+                };
                 at(q, Some(up))
             },
         );

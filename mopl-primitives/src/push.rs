@@ -235,7 +235,11 @@ impl Primitive for Push {
         let end = if length >= full {
             b
         } else {
-            ObjectPose::new(a.x + dir.0 * length, a.y + dir.1 * length, a.z, a.yaw)
+            ObjectPose {
+                x: a.x + dir.0 * length,
+                y: a.y + dir.1 * length,
+                ..a
+            }
         };
         // With either side allowed, the side is drawn at random and the other tried when IK
         // fails: a side that is reachable but blocked must not shut out the other for good.
@@ -330,12 +334,11 @@ impl Primitive for Push {
             w.objects[i] = if s >= 1.0 {
                 end
             } else {
-                ObjectPose::new(
-                    a.x + dir.0 * length * s,
-                    a.y + dir.1 * length * s,
-                    a.z,
-                    a.yaw,
-                )
+                ObjectPose {
+                    x: a.x + dir.0 * length * s,
+                    y: a.y + dir.1 * length * s,
+                    ..a
+                }
             };
             waypoints.push(w);
             pushed_all = s >= 1.0;

@@ -136,6 +136,14 @@ impl Builder<'_> {
             resolution: spec.resolution,
         })
         .map_err(|e| self.core_error(spec, &links, e))?;
+        planner
+            .check(&problem)
+            .map_err(|message| ScenarioError::Plugin {
+                at: self.src.at("planner"),
+                kind: PluginKind::Planner,
+                name: spec.planner.kind.clone(),
+                message,
+            })?;
         Ok(Built {
             problem,
             sampler,
@@ -279,9 +287,6 @@ impl Builder<'_> {
     }
 
     fn primitives(&self, spec: &ScenarioSpec) -> R<Vec<Box<dyn mopl_core::Primitive>>> {
-        if spec.primitives.is_empty() {
-            return Err(self.invalid("primitives", "at least one primitive", "none"));
-        }
         let mut names = HashMap::new();
         let mut out = Vec::new();
         for (i, p) in spec.primitives.iter().enumerate() {
@@ -454,13 +459,17 @@ impl Builder<'_> {
                 let (x, y, z) = self.point(path, (*x, *y, *z))?;
                 ObjectGoal::at(x, y, z)
             }
-            ObjectGoalSpec::Pose { x, y, z, yaw } => ObjectGoal {
+            ObjectGoalSpec::Pose { x, y, z, yaw, up } => ObjectGoal {
                 coords: [
                     self.coord_goal(&format!("{path}.x"), x)?,
                     self.coord_goal(&format!("{path}.y"), y)?,
                     self.coord_goal(&format!("{path}.z"), z)?,
                     self.coord_goal(&format!("{path}.yaw"), yaw)?,
                 ],
+                up: match up {
+                    None => None,
+                    Some(a) => Some(self.unit_axis(&format!("{path}.up"), *a)?),
+                },
             },
         })
     }
@@ -530,6 +539,18 @@ impl Builder<'_> {
             self.finite(&format!("{path}[{k}]"), v)?;
         }
         Ok(p)
+    }
+
+    /// A direction: finite and not zero; normalised.
+    fn unit_axis(&self, path: &str, p: (f64, f64, f64)) -> R<nalgebra::Unit<mopl_core::Vec3>> {
+        let (x, y, z) = self.point(path, p)?;
+        nalgebra::Unit::try_new(mopl_core::Vec3::new(x, y, z), 1e-9).ok_or_else(|| {
+            self.invalid(
+                path,
+                "a direction (x, y, z) other than zero",
+                format!("({x}, {y}, {z})"),
+            )
+        })
     }
 
     fn invalid(

@@ -20,6 +20,13 @@ const BUNDLED: &[(&str, &str)] = &[
         "meka_cleanup",
         include_str!("../scenarios/meka_cleanup.ron"),
     ),
+    ("rmr_cube_1", include_str!("../scenarios/rmr_cube_1.ron")),
+    ("rmr_cube_2", include_str!("../scenarios/rmr_cube_2.ron")),
+    ("rmr_cube_3", include_str!("../scenarios/rmr_cube_3.ron")),
+    ("rmr_cube_4", include_str!("../scenarios/rmr_cube_4.ron")),
+    ("rmr_cube_5", include_str!("../scenarios/rmr_cube_5.ron")),
+    ("rmr_cube_6", include_str!("../scenarios/rmr_cube_6.ron")),
+    ("rmr_cube_7", include_str!("../scenarios/rmr_cube_7.ron")),
 ];
 
 /// The names of the bundled scenarios.

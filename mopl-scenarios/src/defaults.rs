@@ -3,7 +3,9 @@
 
 use std::sync::Arc;
 
-use mopl_planners::{Mopl, MoplParams, MoplSampler, MoplSamplerParams, SummedMetric};
+use mopl_planners::{
+    Mopl, MoplParams, MoplSampler, MoplSamplerParams, RmrStar, RmrStarParams, SummedMetric,
+};
 use mopl_primitives::{
     Pickup, PickupParams, Push, PushParams, TransferRigid, TransferRigidParams, Transit,
     TransitParams,
@@ -66,6 +68,10 @@ pub(crate) fn register(r: &mut Registry) -> Result<(), RegistryError> {
     r.register_planner("mopl", |params, ctx| {
         let p: MoplParams = params.parse()?;
         Ok(Box::new(Mopl::new(ctx.name.clone(), p)?))
+    })?;
+    r.register_planner("rmr_star", |params, ctx| {
+        let p: RmrStarParams = params.parse()?;
+        Ok(Box::new(RmrStar::new(ctx.name.clone(), p)?))
     })?;
     Ok(())
 }

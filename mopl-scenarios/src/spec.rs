@@ -154,7 +154,8 @@ pub enum ObjectGoalSpec {
     Free,
     /// `At(x, y, z)`: its centre at this point, any yaw.
     At(f64, f64, f64),
-    /// `Pose(x: …, y: …, z: …, yaw: …)`: per coordinate; coordinates left out are free.
+    /// `Pose(x: …, y: …, z: …, yaw: …, up: …)`: per coordinate; coordinates left out are free.
+    /// `up: (0, 0, -1)` asks for the object's own −z axis to point up: bottom up.
     Pose {
         /// Centre x.
         #[serde(default)]
@@ -168,6 +169,10 @@ pub enum ObjectGoalSpec {
         /// Yaw (rad).
         #[serde(default)]
         yaw: CoordGoalSpec,
+        /// An axis of the object's own frame that must end pointing straight up; any way up
+        /// when left out.
+        #[serde(default)]
+        up: Option<(f64, f64, f64)>,
     },
 }
 
@@ -230,6 +235,17 @@ mod tests {
                 y: CoordGoalSpec::Free,
                 z: CoordGoalSpec::Free,
                 yaw: CoordGoalSpec::Fixed(0.5),
+                up: None,
+            }
+        );
+        assert_eq!(
+            goal("Pose(z: Fixed(0.5), up: (0, 0, -1))").unwrap(),
+            ObjectGoalSpec::Pose {
+                x: CoordGoalSpec::Free,
+                y: CoordGoalSpec::Free,
+                z: CoordGoalSpec::Fixed(0.5),
+                yaw: CoordGoalSpec::Free,
+                up: Some((0.0, 0.0, -1.0)),
             }
         );
         let e = goal("Pose(x: Free, w: Free)").unwrap_err();

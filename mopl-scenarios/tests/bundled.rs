@@ -17,7 +17,14 @@ fn every_bundled_scenario_loads_and_builds() {
             "mobile_blocked_3",
             "kuka_table",
             "kuka_cabinet",
-            "meka_cleanup"
+            "meka_cleanup",
+            "rmr_cube_1",
+            "rmr_cube_2",
+            "rmr_cube_3",
+            "rmr_cube_4",
+            "rmr_cube_5",
+            "rmr_cube_6",
+            "rmr_cube_7",
         ]
     );
     for name in names {
@@ -121,4 +128,51 @@ fn a_scenario_file_loads_from_a_path() {
     let by_arg = load(path.to_str().unwrap()).unwrap();
     assert_eq!(by_arg.name(), "mobile_blocked_3");
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn cube_tasks_are_the_seven_of_the_rmr_star_paper() {
+    // Table I of papers/rmr-star.txt: start, goal region, goal orientation.
+    let tasks = [
+        ("lower", "upper", false),
+        ("lower", "upper", true),
+        ("lower", "box", false),
+        ("lower", "box", true),
+        ("box", "upper", false),
+        ("box", "upper", true),
+        ("box", "box", true),
+    ];
+    let registry = Registry::with_defaults();
+    for (k, (from, to, bottom_up)) in tasks.into_iter().enumerate() {
+        let name = format!("rmr_cube_{}", k + 1);
+        let b = load(&name).unwrap().build(&registry).unwrap();
+        let p = &b.problem;
+        let support = |n: &str| p.supports.iter().find(|s| s.name == n).unwrap();
+        assert!(
+            support(from).holds(&p.start.objects[0], 1e-9),
+            "{name} starts on {from}"
+        );
+        let goal = &p.goal.objects[0];
+        let to = support(to);
+        assert_eq!(
+            (goal.coords[0], goal.coords[1], goal.coords[2]),
+            (
+                CoordGoal::Range(to.x.0, to.x.1),
+                CoordGoal::Range(to.y.0, to.y.1),
+                CoordGoal::Fixed(to.z)
+            ),
+            "{name}: the goal region is {}'s",
+            to.name
+        );
+        assert_eq!(
+            goal.up.map(|u| u.into_inner()),
+            bottom_up.then(|| -mopl_core::Vec3::z()),
+            "{name}"
+        );
+        assert!(
+            p.goal.robot.iter().all(|c| *c == CoordGoal::Free),
+            "{name}: any final pose"
+        );
+        assert_eq!(b.planner.transition_cost(), Some(3.0), "{name}");
+    }
 }

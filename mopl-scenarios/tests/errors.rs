@@ -318,8 +318,9 @@ fn missing_file_lists_bundled_scenarios() {
     assert_eq!(
         e.to_string(),
         "`no/such/scenario.ron` is neither a bundled scenario nor an existing file; bundled \
-         scenarios: `mobile_blocked`, `mobile_blocked_3`, `kuka_table`, `kuka_cabinet` or \
-         `meka_cleanup`"
+         scenarios: `mobile_blocked`, `mobile_blocked_3`, `kuka_table`, `kuka_cabinet`, \
+         `meka_cleanup`, `rmr_cube_1`, `rmr_cube_2`, `rmr_cube_3`, `rmr_cube_4`, `rmr_cube_5`, \
+         `rmr_cube_6` or `rmr_cube_7`"
     );
     assert!(e.location().is_none());
 }

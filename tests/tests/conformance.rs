@@ -26,6 +26,7 @@ const PLANNER_RUNS: &[(&str, &[u64])] = &[
     ("mobile_blocked", &[11, 17]),
     ("kuka_table", &[1, 2]),
     ("kuka_cabinet", &[5]),
+    ("rmr_cube_1", &[1]),
 ];
 
 /// Budget of each planner run.

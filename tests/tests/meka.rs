@@ -128,6 +128,7 @@ fn the_task_grasps_every_bottle_that_must_change_strips() {
                     let scope = CheckScope {
                         moving_objects: None,
                         allowed: &allowed,
+                        only_object: None,
                     };
                     grasp.grasps(&p.robot.tool_pose(&q), &o)
                         && p.world.first_contact(&links, objects, scope).is_none()

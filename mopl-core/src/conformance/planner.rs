@@ -75,10 +75,12 @@ pub fn check_planner(
             .segments
             .iter()
             .enumerate()
-            .find(|(_, s)| problem.primitive(&s.primitive).is_none())
+            // A planner that moves without primitives (RMR*) labels its motions with its own
+            // name.
+            .find(|(_, s)| problem.primitive(&s.primitive).is_none() && s.primitive != name)
         {
             return fail(format!(
-                "segment {k} names `{}`, a primitive the problem does not have",
+                "segment {k} names `{}`, neither a primitive of the problem nor the planner",
                 s.primitive
             ));
         }

@@ -164,6 +164,10 @@ pub fn bench(a: &BenchArgs) -> Result<ExitCode, Failure> {
         ("timed out", ended(OutcomeKind::TimedOut)),
         ("hit the iteration cap", ended(OutcomeKind::IterationLimit)),
         ("hit the vertex cap", ended(OutcomeKind::VertexLimit)),
+        (
+            "found no path in its roadmap",
+            ended(OutcomeKind::Exhausted),
+        ),
     ];
     say!("{}", table(&report, &failures).trim_end());
     if let Some(path) = &a.json {

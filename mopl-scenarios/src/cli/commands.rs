@@ -130,6 +130,7 @@ pub fn describe(kind: OutcomeKind, budget: &Budget) -> String {
             budget.max_iterations.unwrap_or_default()
         ),
         OutcomeKind::VertexLimit => format!("no plan within {} vertices", budget.max_vertices),
+        OutcomeKind::Exhausted => "no plan found: the roadmap does not join start and goal".into(),
     }
 }
 
@@ -139,6 +140,13 @@ fn summary(s: &PlanStats, solved: bool) -> String {
         format!("  iterations       {}", s.iterations),
         format!("  vertices         {}", s.vertices),
     ];
+    if s.roadmap_s > 0.0 || s.query_s > 0.0 {
+        lines.push(format!("  roadmap          {:.3} s", s.roadmap_s));
+        lines.push(format!("  query            {:.3} s", s.query_s));
+    }
+    if let (true, Some(cost)) = (solved, s.cost) {
+        lines.push(format!("  cost             {cost:.4}"));
+    }
     if solved {
         lines.push(format!("  path vertices    {}", s.path_vertices));
         lines.push(format!("  path length      {:.3} m", s.path_length_m));
@@ -183,6 +191,7 @@ pub fn plan(a: &PlanArgs) -> Result<ExitCode, Failure> {
         match plan {
             Some(t) => {
                 PlanFile::new(loaded.name(), planner, a.seed, t.clone())
+                    .with_cost(outcome.stats.cost)
                     .write(path)
                     .map_err(|e| format!("{}: cannot write the plan: {e}", path.display()))?;
                 say!("plan written to {}", path.display());
@@ -221,7 +230,19 @@ pub fn validate(scenario: &str, plan_path: &Path) -> Result<ExitCode, Failure> {
         &ValidationOptions::default(),
     ) {
         Ok(r) => {
-            say!("valid: {} segments, {} checks", r.segments, r.checks);
+            let cost = match (plan.cost, built.planner.transition_cost()) {
+                (Some(claimed), Some(tc)) => {
+                    match mopl_core::cost::check_cost(&plan.trajectory, tc, claimed) {
+                        Ok(c) => format!(", cost {c:.6} as claimed"),
+                        Err(e) => {
+                            say!("invalid: {e}");
+                            return Ok(ExitCode::from(1));
+                        }
+                    }
+                }
+                _ => String::new(),
+            };
+            say!("valid: {} segments, {} checks{cost}", r.segments, r.checks);
             Ok(ExitCode::SUCCESS)
         }
         Err(v) => {

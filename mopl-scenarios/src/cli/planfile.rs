@@ -24,6 +24,10 @@ pub struct PlanFile {
     pub planner: String,
     /// Seed of the run.
     pub seed: u64,
+    /// The cost the planner claims for it, from planners that optimise one (RMR*); `mopl
+    /// validate` recomputes it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cost: Option<f64>,
     /// The plan.
     pub trajectory: Trajectory,
 }
@@ -93,8 +97,14 @@ impl PlanFile {
             scenario: scenario.to_owned(),
             planner: planner.to_owned(),
             seed,
+            cost: None,
             trajectory,
         }
+    }
+
+    /// The same file, claiming `cost` for its plan.
+    pub fn with_cost(self, cost: Option<f64>) -> PlanFile {
+        PlanFile { cost, ..self }
     }
 
     /// The pretty JSON text, ending in a newline.

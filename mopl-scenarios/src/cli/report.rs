@@ -19,6 +19,9 @@ pub struct Row {
     pub get: fn(&PlanStats) -> f64,
     /// Counts print as integers where exact.
     pub count: bool,
+    /// Figures only some planners report (RMR*'s roadmap, query and cost): the table leaves
+    /// the row out when every run's is 0.
+    pub optional: bool,
 }
 
 macro_rules! row {
@@ -28,6 +31,7 @@ macro_rules! row {
             key: stringify!($field),
             get: |s| s.$field as f64,
             count: $count,
+            optional: false,
         }
     };
 }
@@ -51,6 +55,21 @@ pub const ROWS: &[Row] = &[
     row!("Pushes", pushes, true),
     row!("Transfers", transfers, true),
     row!("Restarts", restarts, true),
+    Row {
+        optional: true,
+        ..row!("Roadmap [s] (RMR*)", roadmap_s, false)
+    },
+    Row {
+        optional: true,
+        ..row!("Query [s] (RMR*)", query_s, false)
+    },
+    Row {
+        label: "Cost (RMR*)",
+        key: "cost",
+        get: |s| s.cost.unwrap_or(0.0),
+        count: false,
+        optional: true,
+    },
 ];
 
 /// The `stats` object of the JSON report: one summary per row, keyed as the `PlanStats` fields,
@@ -175,6 +194,9 @@ pub fn table(report: &BenchReport, failures: &[(&str, usize)]) -> String {
         let Some(m) = report.stats.get(r.key) else {
             continue;
         };
+        if r.optional && m.max == 0.0 && m.min == 0.0 {
+            continue;
+        }
         // Mean and std of counts are not counts; median, min and max of them are (nearly).
         let _ = writeln!(
             s,
@@ -233,8 +255,24 @@ mod tests {
         };
         let t = table(&report, &[("timed out", 1), ("hit the vertex cap", 0)]);
         for r in ROWS {
-            assert!(t.contains(r.label), "{}", r.label);
+            // Rows of figures no run reported (RMR*'s, here) are left out.
+            assert_eq!(t.contains(r.label), !r.optional, "{}", r.label);
         }
+        let rmr = PlanStats {
+            roadmap_s: 2.0,
+            cost: Some(12.5),
+            ..a.clone()
+        };
+        let with = BenchReport {
+            stats: summaries(&[&rmr, &rmr]),
+            ..report.clone()
+        };
+        let t2 = table(&with, &[]);
+        assert!(
+            t2.contains("Roadmap [s] (RMR*)") && t2.contains("Cost (RMR*)"),
+            "{t2}"
+        );
+        assert!(!t2.contains("Query [s]"), "{t2}");
         assert!(t.contains("66.7 % (2 of 3); 1 timed out\n"), "{t}");
         assert!(!t.contains("vertex cap"));
         let json = serde_json::to_value(&report).unwrap();

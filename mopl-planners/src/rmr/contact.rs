@@ -1,0 +1,474 @@
+//! RMR*'s contact states of one rigid object — placements on supports, grasps of a parallel
+//! gripper — and the paper's three primitive operations on them (Section III-B):
+//! `sample_contact`, `sample_free(σ)` and `sample_transition(σ1, σ2)`.
+//!
+//! Decisions worth knowing:
+//! - The object is a cuboid. It may rest on each face whose half extent equals the upright
+//!   one's, so that a support's height (that of a resting centre) holds for every placement: a
+//!   cube rests on all six.
+//! - The gripper's fingers close along the tool's y axis and it approaches along the tool's z
+//!   axis (the KUKA arm's gripper). A grasp approaches a face of the object head on, closes on
+//!   one of the two face pairs across that approach, either way round, and may sit off the
+//!   object's centre: towards the approach face by `depth` and sideways by `slide` (fractions
+//!   of the half extents). So grasps spread over all six faces, with two continuous offsets.
+//! - Every pose a contact produces is canonical ([`ObjectPose::from_isometry`]), so the same
+//!   rotation always gives the same numbers and plans replay bit for bit.
+
+use mopl_core::collision::{BodyId, CheckScope, CollisionWorld};
+use mopl_core::robot::{IkGoal, Orientation};
+use mopl_core::{Config, Contact, Iso3, ObjectPose, Problem, Rng, Shape, Vec3};
+use nalgebra::{Matrix3, Rotation3, Translation3, UnitQuaternion};
+use rand::RngExt;
+use serde::{Deserialize, Serialize};
+
+/// A contact state σ of the manipulated object.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum ContactState {
+    /// At rest on support `support` at `pose`.
+    Placed {
+        /// The object's pose.
+        pose: ObjectPose,
+        /// Index into the problem's supports.
+        support: usize,
+    },
+    /// Held by the tool: `grasp` is the object's pose in the tool frame.
+    Held {
+        /// Tool frame → object frame.
+        grasp: Iso3,
+    },
+}
+
+impl ContactState {
+    /// True for a placement.
+    pub fn is_placed(&self) -> bool {
+        matches!(self, ContactState::Placed { .. })
+    }
+}
+
+/// The parallel gripper's geometry, as grasps need it.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct GripperParams {
+    /// Distance between the fingers' inner faces (m).
+    pub opening: f64,
+    /// Room the object must leave on either side between the fingers (m).
+    pub margin: f64,
+    /// Range of the grasp centre's offset from the object's centre towards the approach face,
+    /// as fractions of the half extent along the approach (0: fingers centred on the object).
+    pub depth: (f64, f64),
+    /// Largest sideways offset of the grasp centre along the face, as a fraction of the half
+    /// extent across the fingers' closing direction and the approach.
+    pub slide: f64,
+}
+
+impl Default for GripperParams {
+    fn default() -> Self {
+        GripperParams {
+            opening: 0.08,
+            margin: 0.005,
+            depth: (0.0, 0.5),
+            slide: 0.5,
+        }
+    }
+}
+
+impl GripperParams {
+    /// Checks every value.
+    pub fn check(&self) -> Result<(), String> {
+        let ok = |v: f64| v.is_finite() && v >= 0.0;
+        if !(ok(self.opening) && self.opening > 0.0) {
+            return Err(format!("gripper opening must be > 0, got {}", self.opening));
+        }
+        if !ok(self.margin) || !ok(self.slide) || self.slide > 1.0 {
+            return Err("gripper margin must be ≥ 0 and slide in [0, 1]".into());
+        }
+        let (a, b) = self.depth;
+        if !(ok(a) && ok(b) && a <= b && b <= 1.0) {
+            return Err(format!(
+                "gripper depth must be a range within [0, 1], got ({a}, {b})"
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// One way the gripper can take the object: the tool's rotation in the object frame and the
+/// object axes along which the grasp centre may be offset.
+#[derive(Debug, Clone, Copy)]
+struct GraspFamily {
+    /// Tool frame's rotation in the object frame.
+    rotation: UnitQuaternion<f64>,
+    /// Outward normal of the approach face (object frame) and its half extent.
+    face: (Vec3, f64),
+    /// The face's in-plane axis across the closing direction, and its half extent.
+    side: (Vec3, f64),
+}
+
+/// The contact states of one cuboid object and the operations RMR* samples them with.
+#[derive(Debug, Clone)]
+pub struct RigidContacts {
+    object: usize,
+    gripper: GripperParams,
+    /// Attitudes of the faces the object may rest on.
+    resting: Vec<UnitQuaternion<f64>>,
+    families: Vec<GraspFamily>,
+    /// Supports placements are sampled on.
+    supports: Vec<usize>,
+    /// The tool links' poses in the tool frame: they move with the tool.
+    tool_links: Vec<(usize, Iso3)>,
+}
+
+/// Tries of a rejection sampler before it gives up.
+const TRIES: usize = 100;
+
+/// Largest difference (m or rad) between a placement and the pose the arm holds the object at
+/// in a transition: what IK leaves. Plans snap the object to the placement there, well within
+/// the validator's grasp tolerance.
+pub const HOLD_TOLERANCE: f64 = 1e-5;
+
+impl RigidContacts {
+    /// The contacts of object `object` of `problem`, placed on the supports `supports` (all when
+    /// empty).
+    pub fn new(
+        problem: &Problem,
+        object: usize,
+        gripper: GripperParams,
+        supports: Vec<usize>,
+    ) -> Result<RigidContacts, String> {
+        gripper.check()?;
+        let o = problem
+            .objects
+            .get(object)
+            .ok_or_else(|| format!("the problem has no object {object}"))?;
+        let Shape::Cuboid { half_extents: h } = o.shape else {
+            return Err(format!(
+                "RMR* grasps and places cuboids; `{}` is a {:?}",
+                o.name, o.shape
+            ));
+        };
+        let axes = [Vec3::x(), Vec3::y(), Vec3::z()];
+        let mut resting = Vec::new();
+        for (k, a) in axes.iter().enumerate() {
+            if (h[k] - h[2]).abs() > 1e-9 {
+                continue;
+            }
+            for n in [*a, -a] {
+                // The least turn that sets face n down; bottom up turns about x.
+                let r = UnitQuaternion::rotation_between(&n, &-Vec3::z()).unwrap_or_else(|| {
+                    UnitQuaternion::from_axis_angle(&Vec3::x_axis(), std::f64::consts::PI)
+                });
+                resting.push(r);
+            }
+        }
+        let mut families = Vec::new();
+        for k in 0..3 {
+            for sign in [1.0, -1.0] {
+                let normal = axes[k] * sign;
+                for j in (0..3).filter(|&j| j != k) {
+                    if 2.0 * h[j] > gripper.opening - 2.0 * gripper.margin {
+                        continue;
+                    }
+                    let m = 3 - j - k;
+                    for close in [1.0, -1.0] {
+                        let z = -normal;
+                        let y = axes[j] * close;
+                        let x = y.cross(&z);
+                        let rotation = UnitQuaternion::from_rotation_matrix(
+                            &Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[x, y, z])),
+                        );
+                        families.push(GraspFamily {
+                            rotation,
+                            face: (normal, h[k]),
+                            side: (axes[m], h[m]),
+                        });
+                    }
+                }
+            }
+        }
+        let supports = if supports.is_empty() {
+            (0..problem.supports.len()).collect()
+        } else {
+            supports
+        };
+        if supports.is_empty() {
+            return Err("RMR* needs a support to place the object on".into());
+        }
+        let q0: Vec<f64> = problem
+            .robot
+            .limits()
+            .iter()
+            .map(|l| 0.5 * (l.min + l.max))
+            .collect();
+        let mut links = vec![Iso3::identity(); problem.robot.links().len()];
+        problem.robot.link_poses(&q0, &mut links);
+        let tool_inv = problem.robot.tool_pose(&q0).inverse();
+        let tool_links = problem
+            .robot
+            .tool_links()
+            .iter()
+            .map(|&l| (l, tool_inv * links[l]))
+            .collect();
+        Ok(RigidContacts {
+            object,
+            gripper,
+            resting,
+            families,
+            supports,
+            tool_links,
+        })
+    }
+
+    /// The manipulated object's index.
+    pub fn object(&self) -> usize {
+        self.object
+    }
+
+    /// Number of faces the object may rest on, and of grasp families.
+    pub fn counts(&self) -> (usize, usize) {
+        (self.resting.len(), self.families.len())
+    }
+
+    /// A random contact state: a placement or a grasp, with even odds while both exist. `None`
+    /// when no placement free of obstacles was found.
+    pub fn sample_contact(&self, problem: &Problem, rng: &mut Rng) -> Option<ContactState> {
+        if self.families.is_empty() || rng.random_bool(0.5) {
+            self.sample_placement(problem, rng)
+        } else {
+            Some(self.sample_grasp(rng))
+        }
+    }
+
+    /// A placement uniform over the supports' areas, its face and yaw uniform, clear of the
+    /// obstacles.
+    pub fn sample_placement(&self, problem: &Problem, rng: &mut Rng) -> Option<ContactState> {
+        let area = |s: usize| {
+            let s = &problem.supports[s];
+            ((s.x.1 - s.x.0) * (s.y.1 - s.y.0)).max(1e-12)
+        };
+        let total: f64 = self.supports.iter().map(|&s| area(s)).sum();
+        for _ in 0..TRIES {
+            let mut pick = rng.random_range(0.0..total);
+            let support = *self
+                .supports
+                .iter()
+                .find(|&&s| {
+                    pick -= area(s);
+                    pick < 0.0
+                })
+                .unwrap_or(&self.supports[self.supports.len() - 1]);
+            let s = &problem.supports[support];
+            let within = |rng: &mut Rng, (lo, hi): (f64, f64)| {
+                if hi > lo {
+                    rng.random_range(lo..=hi)
+                } else {
+                    lo
+                }
+            };
+            let (x, y) = (within(rng, s.x), within(rng, s.y));
+            let face = self.resting[rng.random_range(0..self.resting.len())];
+            let yaw = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
+            let rotation = UnitQuaternion::from_axis_angle(&Vec3::z_axis(), yaw) * face;
+            let pose = ObjectPose::from_isometry(&Iso3::from_parts(
+                Translation3::new(x, y, s.z),
+                rotation,
+            ));
+            if problem
+                .world
+                .object_obstacle_contact(self.object, &pose)
+                .is_none()
+            {
+                return Some(ContactState::Placed { pose, support });
+            }
+        }
+        None
+    }
+
+    /// A grasp: a family uniformly, its offsets uniformly within the gripper's ranges.
+    pub fn sample_grasp(&self, rng: &mut Rng) -> ContactState {
+        let f = self.families[rng.random_range(0..self.families.len())];
+        let (lo, hi) = self.gripper.depth;
+        let depth = if hi > lo {
+            rng.random_range(lo..=hi)
+        } else {
+            lo
+        };
+        let slide = if self.gripper.slide > 0.0 {
+            rng.random_range(-self.gripper.slide..=self.gripper.slide)
+        } else {
+            0.0
+        };
+        let centre = f.face.0 * (depth * f.face.1) + f.side.0 * (slide * f.side.1);
+        let tool_in_object = Iso3::from_parts(Translation3::from(centre), f.rotation);
+        ContactState::Held {
+            grasp: tool_in_object.inverse(),
+        }
+    }
+
+    /// The object's pose with the robot at `q` in contact `sigma`.
+    pub fn object_pose(&self, problem: &Problem, sigma: &ContactState, q: &[f64]) -> ObjectPose {
+        match sigma {
+            ContactState::Placed { pose, .. } => *pose,
+            ContactState::Held { grasp } => {
+                ObjectPose::from_isometry(&(problem.robot.tool_pose(q) * grasp))
+            }
+        }
+    }
+
+    /// The configuration of X: the robot at `q`, the object as `sigma` puts it, every other
+    /// object at its start.
+    pub fn config(&self, problem: &Problem, sigma: &ContactState, q: &[f64]) -> Config {
+        let mut objects = problem.start.objects.clone();
+        objects[self.object] = self.object_pose(problem, sigma, q);
+        Config {
+            robot: q.to_vec(),
+            objects,
+        }
+    }
+
+    /// The trajectory's contact label of `sigma`.
+    pub fn contact(&self, sigma: &ContactState) -> Contact {
+        match sigma {
+            ContactState::Placed { .. } => Contact::Free,
+            ContactState::Held { .. } => Contact::Hold {
+                object: self.object,
+            },
+        }
+    }
+
+    /// Pairs allowed to touch in `sigma`: the tool and the object it holds.
+    pub fn allowed(&self, problem: &Problem, sigma: &ContactState) -> Vec<(BodyId, BodyId)> {
+        CollisionWorld::allowed_pairs(&*problem.robot, &self.contact(sigma))
+    }
+
+    /// Is `q` valid in `sigma`: robot and object free of everything?
+    pub fn valid(
+        &self,
+        problem: &Problem,
+        sigma: &ContactState,
+        q: &[f64],
+        links: &mut [Iso3],
+    ) -> bool {
+        let c = self.config(problem, sigma, q);
+        problem.robot.link_poses(q, links);
+        let allowed = self.allowed(problem, sigma);
+        let scope = CheckScope {
+            moving_objects: None,
+            allowed: &allowed,
+            only_object: None,
+        };
+        problem.world.is_free(links, &c.objects, scope)
+    }
+
+    /// Is `q`, whose robot alone is known to be free, valid in `sigma`? Tests the object's
+    /// pairs only.
+    pub fn object_free(
+        &self,
+        problem: &Problem,
+        sigma: &ContactState,
+        q: &[f64],
+        allowed: &[(BodyId, BodyId)],
+        links: &mut [Iso3],
+    ) -> bool {
+        let c = self.config(problem, sigma, q);
+        problem.robot.link_poses(q, links);
+        let scope = CheckScope {
+            moving_objects: None,
+            allowed,
+            only_object: Some(self.object),
+        };
+        problem.world.is_free(links, &c.objects, scope)
+    }
+
+    /// sampleFree(σ): a uniform configuration valid in `sigma`, by rejection.
+    pub fn sample_free(
+        &self,
+        problem: &Problem,
+        sigma: &ContactState,
+        rng: &mut Rng,
+        links: &mut [Iso3],
+    ) -> Option<Vec<f64>> {
+        (0..TRIES).find_map(|_| {
+            let q = uniform(problem, rng);
+            self.valid(problem, sigma, &q, links).then_some(q)
+        })
+    }
+
+    /// sampleTransition(σ1, σ2): a configuration that holds the object in the grasp of one
+    /// state exactly where the other places it, by IK from a random seed (so the arm's
+    /// redundancy is sampled), valid with the object in the hand. `None` unless one state is a
+    /// placement and the other a grasp, or when IK finds nothing valid.
+    pub fn sample_transition(
+        &self,
+        problem: &Problem,
+        a: &ContactState,
+        b: &ContactState,
+        rng: &mut Rng,
+        links: &mut [Iso3],
+    ) -> Option<Vec<f64>> {
+        let (place, grasp) = match (a, b) {
+            (ContactState::Placed { pose, .. }, ContactState::Held { grasp })
+            | (ContactState::Held { grasp }, ContactState::Placed { pose, .. }) => (pose, grasp),
+            _ => return None,
+        };
+        let tool = place.isometry() * grasp.inverse();
+        if !self.gripper_clear(problem, place, &tool, links) {
+            return None;
+        }
+        let ik = problem.robot.ik()?;
+        let goal = IkGoal {
+            position: tool.translation.vector.into(),
+            orientation: Orientation::Fixed(tool.rotation),
+        };
+        let seed = uniform(problem, rng);
+        let q = ik.solve(&goal, &seed, rng)?;
+        let held = ContactState::Held { grasp: *grasp };
+        // The held object's pose follows from the arm; it must be the placement's, or the
+        // transition would jump.
+        let at = self.object_pose(problem, &held, &q);
+        (at.max_delta(place) <= HOLD_TOLERANCE && self.valid(problem, &held, &q, links))
+            .then_some(q)
+    }
+
+    /// Are the gripper's links clear of obstacles and of the other objects with the tool at
+    /// `tool` (the object at `place` may touch them)? A test before asking IK for the arm.
+    fn gripper_clear(
+        &self,
+        problem: &Problem,
+        place: &ObjectPose,
+        tool: &Iso3,
+        links: &mut [Iso3],
+    ) -> bool {
+        for (l, rel) in &self.tool_links {
+            links[*l] = tool * rel;
+        }
+        let mut objects = problem.start.objects.clone();
+        objects[self.object] = *place;
+        let which: Vec<usize> = self.tool_links.iter().map(|(l, _)| *l).collect();
+        let allowed = CollisionWorld::allowed_pairs(
+            &*problem.robot,
+            &Contact::Hold {
+                object: self.object,
+            },
+        );
+        problem
+            .world
+            .links_contact(&which, links, &objects, &allowed)
+            .is_none()
+    }
+}
+
+/// A joint vector uniform within the limits.
+pub fn uniform(problem: &Problem, rng: &mut Rng) -> Vec<f64> {
+    problem
+        .robot
+        .limits()
+        .iter()
+        .map(|l| {
+            if l.max > l.min {
+                rng.random_range(l.min..=l.max)
+            } else {
+                l.min
+            }
+        })
+        .collect()
+}

@@ -1,0 +1,245 @@
+//! RMR*, the random manipulation roadmap of papers/rmr-star.txt: an asymptotically optimal
+//! planner for picking and placing one rigid object, regrasping as often as pays. An offline
+//! phase samples contact states (placements and grasps), one shared PRM* and transitions between
+//! contacts ([`roadmap`]); a query docks the start, searches the cheapest path into the goal
+//! region with lazy collision checks and simplifies it ([`query`]).
+//!
+//! Cost: joint-space path length plus `transition_cost` per change of contact (eq. 1 of the
+//! paper with C_p the Euclidean length and C_t constant).
+
+pub mod contact;
+pub mod nearest;
+pub mod query;
+pub mod roadmap;
+
+use std::time::Instant;
+
+use mopl_core::{Outcome, OutcomeKind, PlanContext, PlanStats, Planner, Problem};
+use serde::Deserialize;
+
+pub use contact::{ContactState, GripperParams, RigidContacts};
+pub use query::{QueryOutcome, QueryParams};
+pub use roadmap::{Roadmap, Sizes};
+
+/// Settings of [`RmrStar`].
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RmrStarParams {
+    /// The paper's size step n: N_c = 10n contacts, N_i = 100n nodes, N_t = n transition
+    /// attempts per pair of contacts.
+    pub n: usize,
+    /// Cost of each change of contact (the paper: 3.0).
+    pub transition_cost: f64,
+    /// Random shortcut attempts per contact of the path, the post-processing (0: none).
+    pub shortcuts: usize,
+    /// The manipulated object (index into the scenario's objects).
+    pub object: usize,
+    /// The gripper's geometry.
+    pub gripper: GripperParams,
+    /// Names of the supports placements are sampled on (the paper: the goal regions); all of
+    /// the problem's when empty.
+    pub placements: Vec<String>,
+}
+
+impl Default for RmrStarParams {
+    fn default() -> Self {
+        RmrStarParams {
+            n: 10,
+            transition_cost: 3.0,
+            shortcuts: 100,
+            object: 0,
+            gripper: GripperParams::default(),
+            placements: Vec::new(),
+        }
+    }
+}
+
+/// The RMR* planner: each run builds a roadmap from its seed and queries it once.
+#[derive(Debug, Clone)]
+pub struct RmrStar {
+    name: String,
+    params: RmrStarParams,
+}
+
+impl RmrStar {
+    /// A planner registered as `name`.
+    pub fn new(name: impl Into<String>, params: RmrStarParams) -> Result<RmrStar, String> {
+        if params.n == 0 {
+            return Err("n must be at least 1".into());
+        }
+        if !(params.transition_cost.is_finite() && params.transition_cost > 0.0) {
+            return Err(format!(
+                "transition_cost must be > 0 (the optimality proof needs a positive lower bound), got {}",
+                params.transition_cost
+            ));
+        }
+        params.gripper.check()?;
+        Ok(RmrStar {
+            name: name.into(),
+            params,
+        })
+    }
+
+    /// Its settings.
+    pub fn params(&self) -> &RmrStarParams {
+        &self.params
+    }
+
+    /// The contact model of `problem`'s object.
+    pub fn contacts(&self, problem: &Problem) -> Result<RigidContacts, String> {
+        let supports = self
+            .params
+            .placements
+            .iter()
+            .map(|name| {
+                problem
+                    .supports
+                    .iter()
+                    .position(|s| &s.name == name)
+                    .ok_or_else(|| {
+                        let known: Vec<&str> =
+                            problem.supports.iter().map(|s| s.name.as_str()).collect();
+                        format!("placements: no support `{name}` (the scenario has {known:?})")
+                    })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        RigidContacts::new(
+            problem,
+            self.params.object,
+            self.params.gripper.clone(),
+            supports,
+        )
+    }
+
+    /// The offline phase alone: the roadmap for `problem`'s robot, obstacles and object.
+    pub fn build_roadmap(&self, problem: &Problem, seed: u64) -> Result<Roadmap, String> {
+        let contacts = self.contacts(problem)?;
+        Ok(Roadmap::build(
+            problem,
+            &contacts,
+            Sizes::sweep(self.params.n),
+            seed,
+        ))
+    }
+
+    /// One query of a roadmap built (or loaded) for `problem`.
+    pub fn query(
+        &self,
+        problem: &Problem,
+        roadmap: &mut Roadmap,
+        seed: u64,
+        deadline: Option<Instant>,
+    ) -> Result<QueryOutcome, String> {
+        let contacts = self.contacts(problem)?;
+        query::query(
+            problem,
+            &contacts,
+            roadmap,
+            &QueryParams {
+                transition_cost: self.params.transition_cost,
+                shortcuts: self.params.shortcuts,
+                seed,
+                deadline,
+                label: self.name.clone(),
+            },
+        )
+    }
+}
+
+impl Planner for RmrStar {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn transition_cost(&self) -> Option<f64> {
+        Some(self.params.transition_cost)
+    }
+
+    fn check(&self, problem: &Problem) -> Result<(), String> {
+        let contacts = self.contacts(problem)?;
+        if problem.robot.ik().is_none() {
+            return Err(
+                "RMR* samples transitions by inverse kinematics; the robot has none".into(),
+            );
+        }
+        if contacts.counts().1 == 0 {
+            return Err(format!(
+                "no face pair of `{}` fits between the gripper's fingers (opening {} m)",
+                problem.objects[contacts.object()].name,
+                self.params.gripper.opening
+            ));
+        }
+        let start = problem.start.objects[contacts.object()];
+        if problem.support_of(&start).is_none() {
+            return Err("the object must start on a support".into());
+        }
+        match &problem.goal.robot {
+            g if g.iter().all(|c| matches!(c, mopl_core::CoordGoal::Free))
+                || g.iter().all(mopl_core::CoordGoal::is_fixed) =>
+            {
+                Ok(())
+            }
+            _ => Err("RMR* needs a robot goal that is all free or all fixed".into()),
+        }
+    }
+
+    fn plan(&self, ctx: &PlanContext) -> Outcome {
+        let started = Instant::now();
+        let deadline = ctx.termination.time_limit.map(|t| started + t);
+        let problem = ctx.problem;
+        let mut stats = PlanStats::default();
+        let failed = |kind, stats| Outcome {
+            kind,
+            trajectory: None,
+            stats,
+        };
+        let Ok(contacts) = self.contacts(problem) else {
+            return failed(OutcomeKind::Exhausted, stats);
+        };
+        let mut roadmap = Roadmap::build(problem, &contacts, Sizes::sweep(self.params.n), ctx.seed);
+        stats.roadmap_s = started.elapsed().as_secs_f64();
+        let q0 = Instant::now();
+        let result = query::query(
+            problem,
+            &contacts,
+            &mut roadmap,
+            &QueryParams {
+                transition_cost: self.params.transition_cost,
+                shortcuts: self.params.shortcuts,
+                seed: ctx.seed,
+                deadline,
+                label: self.name.clone(),
+            },
+        );
+        stats.query_s = q0.elapsed().as_secs_f64();
+        stats.total_s = started.elapsed().as_secs_f64();
+        stats.vertices =
+            (roadmap.len() * roadmap.contacts.len() + roadmap.transitions.len()) as u64;
+        stats.edges = roadmap.neighbours.iter().map(Vec::len).sum::<usize>() as u64 / 2;
+        let (q, f) = problem.world.counts();
+        (stats.collision_checks, stats.collision_checks_free) = (q, f);
+        let Ok(found) = result else {
+            return failed(OutcomeKind::Exhausted, stats);
+        };
+        stats.iterations = found.searches;
+        match found.trajectory {
+            Some(t) => {
+                stats.cost = found.cost;
+                stats.path_vertices = t.vertex_count() as u64;
+                let (transits, pushes, transfers) = t.primitive_counts();
+                (stats.transits, stats.pushes, stats.transfers) =
+                    (transits as u64, pushes as u64, transfers as u64);
+                stats.path_length_m = t.tool_length(&*problem.robot, problem.resolution);
+                Outcome {
+                    kind: OutcomeKind::Solved,
+                    trajectory: Some(t),
+                    stats,
+                }
+            }
+            None if deadline.is_some_and(|d| Instant::now() >= d) => {
+                failed(OutcomeKind::TimedOut, stats)
+            }
+            None => failed(OutcomeKind::Exhausted, stats),
+        }
+    }
+}

@@ -1,0 +1,751 @@
+//! RMR*'s query phase: the start's docking roadmap (the shared PRM*'s nodes tested for the start
+//! placement, the start joined to its nearest ones, transitions to every sampled grasp), a
+//! Dijkstra search for the cheapest path into the goal region with lazy collision checking
+//! (edges are assumed free until the best path uses them; a colliding one is removed and the
+//! search repeated), and the path's simplification within each contact.
+
+use std::cmp::Ordering;
+use std::collections::{BinaryHeap, HashMap, HashSet};
+use std::time::Instant;
+
+use mopl_core::space::joint_distance;
+use mopl_core::{Config, CoordGoal, PrimitiveKind, Problem, Rng, Segment, Trajectory};
+use rand::RngExt;
+
+use super::contact::{ContactState, RigidContacts};
+use super::nearest::NearestTarget;
+use super::roadmap::{Roadmap, Stream, Transition, nearest, prm_star_k, stream};
+use crate::extend::Checker;
+
+/// A vertex of the search graph.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub(crate) enum Vertex {
+    /// Node `n` of the shared PRM* in contact `c`.
+    Node { c: u32, n: u32 },
+    /// Transition `t` on the side of its contact `contacts[s]`.
+    Side { t: u32, s: u8 },
+    /// The start configuration.
+    Start,
+    /// The robot's goal configuration (when the goal fixes the robot).
+    Goal,
+}
+
+/// What a query found: the path's configurations and contacts, its cost, figures.
+#[derive(Debug, Clone, Default)]
+pub struct QueryOutcome {
+    /// The plan, when one was found.
+    pub trajectory: Option<Trajectory>,
+    /// Its cost: joint-space length plus the transition cost per change of contact.
+    pub cost: Option<f64>,
+    /// Searches run.
+    pub searches: u64,
+    /// Edges found colliding and removed, in the order found.
+    pub removed: Vec<RemovedEdge>,
+    /// Edges checked.
+    pub checked: u64,
+}
+
+/// An edge the lazy search found colliding: the motion from `from` to `to` in `contact`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RemovedEdge {
+    /// The contact the motion is in.
+    pub contact: ContactState,
+    /// Where it starts.
+    pub from: Vec<f64>,
+    /// Where it ends.
+    pub to: Vec<f64>,
+}
+
+/// Settings of a query.
+#[derive(Debug, Clone)]
+pub struct QueryParams {
+    /// Cost of each change of contact.
+    pub transition_cost: f64,
+    /// Random shortcut attempts per contact of the path (0: no post-processing).
+    pub shortcuts: usize,
+    /// The run's seed (for the docking transitions and the shortcuts).
+    pub seed: u64,
+    /// When to stop.
+    pub deadline: Option<Instant>,
+    /// The label of the plan's segments: the planner's registered name (RMR* moves without
+    /// the problem's primitives).
+    pub label: String,
+}
+
+/// A heap entry: `v` reached from `parent` at cost `g`, ordered by `cost` = g + heuristic.
+struct Entry {
+    cost: f64,
+    g: f64,
+    v: Vertex,
+    parent: Vertex,
+}
+
+impl PartialEq for Entry {
+    fn eq(&self, o: &Self) -> bool {
+        self.cmp(o) == Ordering::Equal
+    }
+}
+impl Eq for Entry {}
+impl PartialOrd for Entry {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for Entry {
+    fn cmp(&self, o: &Self) -> Ordering {
+        // A min-heap on cost; ties broken by vertex so the order is total and reproducible.
+        o.cost
+            .total_cmp(&self.cost)
+            .then_with(|| o.v.cmp(&self.v))
+            .then_with(|| o.parent.cmp(&self.parent))
+    }
+}
+
+/// The search graph over a roadmap extended by one query's start (and goal).
+struct Graph<'r> {
+    roadmap: &'r Roadmap,
+    start: Vec<f64>,
+    start_contact: u32,
+    start_links: Vec<u32>,
+    goal: Option<Vec<f64>>,
+    goal_links: Vec<(u32, Vec<u32>)>,
+    /// Per contact: is it a placement in the goal region?
+    goal_contacts: Vec<bool>,
+    /// The transition sides joined to each (contact, node).
+    sides: HashMap<(u32, u32), Vec<(u32, u8)>>,
+    transition_cost: f64,
+    /// Edges found colliding, and edges found free (unordered vertex pairs).
+    invalid: HashSet<(Vertex, Vertex)>,
+    free: HashSet<(Vertex, Vertex)>,
+}
+
+fn key(a: Vertex, b: Vertex) -> (Vertex, Vertex) {
+    if a <= b { (a, b) } else { (b, a) }
+}
+
+impl Graph<'_> {
+    fn q(&self, v: Vertex) -> &[f64] {
+        match v {
+            Vertex::Node { n, .. } => &self.roadmap.nodes[n as usize],
+            Vertex::Side { t, .. } => &self.roadmap.transitions[t as usize].q,
+            Vertex::Start => &self.start,
+            Vertex::Goal => self.goal.as_deref().unwrap_or(&self.start),
+        }
+    }
+
+    /// The contact a vertex is in (a transition side: that side's).
+    fn contact(&self, v: Vertex) -> Option<u32> {
+        match v {
+            Vertex::Node { c, .. } => Some(c),
+            Vertex::Side { t, s } => {
+                Some(self.roadmap.transitions[t as usize].contacts[s as usize])
+            }
+            Vertex::Start => Some(self.start_contact),
+            Vertex::Goal => None,
+        }
+    }
+
+    fn terminal(&self, v: Vertex) -> bool {
+        match self.goal {
+            Some(_) => v == Vertex::Goal,
+            None => self
+                .contact(v)
+                .is_some_and(|c| self.goal_contacts[c as usize]),
+        }
+    }
+
+    /// Neighbours of `v` with the edge's cost; edges known to collide left out.
+    fn edges(&self, v: Vertex, out: &mut Vec<(Vertex, f64)>) {
+        out.clear();
+        let r = self.roadmap;
+        let motion = |out: &mut Vec<(Vertex, f64)>, w: Vertex| {
+            if !self.invalid.contains(&key(v, w)) {
+                out.push((w, joint_distance(self.q(v), self.q(w))));
+            }
+        };
+        match v {
+            Vertex::Node { c, n } => {
+                for &m in &r.neighbours[n as usize] {
+                    if r.is_valid(c as usize, m as usize) {
+                        motion(out, Vertex::Node { c, n: m });
+                    }
+                }
+                if let Some(sides) = self.sides.get(&(c, n)) {
+                    for &(t, s) in sides {
+                        motion(out, Vertex::Side { t, s });
+                    }
+                }
+                if c == self.start_contact && self.start_links.contains(&n) {
+                    motion(out, Vertex::Start);
+                }
+                if self
+                    .goal_links
+                    .iter()
+                    .any(|(gc, links)| *gc == c && links.contains(&n))
+                {
+                    motion(out, Vertex::Goal);
+                }
+            }
+            Vertex::Side { t, s } => {
+                let tr: &Transition = &r.transitions[t as usize];
+                let c = tr.contacts[s as usize];
+                for &m in &tr.links[s as usize] {
+                    motion(out, Vertex::Node { c, n: m });
+                }
+                out.push((Vertex::Side { t, s: 1 - s }, self.transition_cost));
+            }
+            Vertex::Start => {
+                for &m in &self.start_links {
+                    motion(
+                        out,
+                        Vertex::Node {
+                            c: self.start_contact,
+                            n: m,
+                        },
+                    );
+                }
+            }
+            Vertex::Goal => {
+                for (c, links) in &self.goal_links {
+                    for &m in links {
+                        motion(out, Vertex::Node { c: *c, n: m });
+                    }
+                }
+            }
+        }
+    }
+
+    /// Dense index of a vertex, for the search's arrays.
+    fn index(&self, v: Vertex) -> usize {
+        let nodes = self.roadmap.contacts.len() * self.roadmap.len();
+        let sides = 2 * self.roadmap.transitions.len();
+        match v {
+            Vertex::Node { c, n } => c as usize * self.roadmap.len() + n as usize,
+            Vertex::Side { t, s } => nodes + 2 * t as usize + s as usize,
+            Vertex::Start => nodes + sides,
+            Vertex::Goal => nodes + sides + 1,
+        }
+    }
+
+    fn vertex_count(&self) -> usize {
+        self.roadmap.contacts.len() * self.roadmap.len() + 2 * self.roadmap.transitions.len() + 2
+    }
+
+    /// A lower bound of the cost from `v` to the goal (admissible and consistent): in the goal
+    /// contact nothing, or the way to the robot's goal; else the joint distance to the nearest
+    /// configuration where the object enters a goal placement, plus the fewest changes of
+    /// contact the roadmap's transitions allow from `v`'s contact to a goal placement (none
+    /// possible: infinite, and the search never goes there).
+    fn heuristic(&self, v: Vertex, h: &mut Heuristic) -> f64 {
+        let q = self.q(v);
+        let Some(c) = self.contact(v) else {
+            return 0.0;
+        };
+        if self.goal_contacts[c as usize] {
+            return self.goal.as_ref().map_or(0.0, |g| joint_distance(q, g));
+        }
+        let changes = h.changes[c as usize];
+        if changes == u32::MAX {
+            return f64::INFINITY;
+        }
+        let d = match v {
+            Vertex::Node { n, .. } => h.cached(n as usize, q),
+            Vertex::Side { t, .. } => h.cached(self.roadmap.len() + t as usize, q),
+            _ => h.nearest(q),
+        };
+        d + f64::from(changes) * self.transition_cost
+    }
+
+    /// A* from the start to the cheapest terminal vertex, checking edges lazily: an edge is
+    /// checked (by `free`, once) only when the search would settle the vertex it leads to, and
+    /// a colliding one is dropped there. So the search returns the cheapest path over the free
+    /// edges — the path the paper's "search, check the path, remove, search again" converges
+    /// to — without searching again.
+    fn search(
+        &mut self,
+        deadline: Option<Instant>,
+        w: &mut Work,
+        free: &mut dyn FnMut(&Self, Vertex, Vertex) -> bool,
+    ) -> Option<(Vec<Vertex>, f64)> {
+        w.stamp += 1;
+        let n = self.vertex_count();
+        if w.dist.len() < n {
+            w.dist.resize(n, f64::INFINITY);
+            w.parent.resize(n, Vertex::Start);
+            w.seen.resize(n, 0);
+        }
+        let stamp = w.stamp;
+        let mut heap = BinaryHeap::new();
+        let mut out = Vec::new();
+        let h0 = self.heuristic(Vertex::Start, &mut w.h);
+        heap.push(Entry {
+            cost: h0,
+            g: 0.0,
+            v: Vertex::Start,
+            parent: Vertex::Start,
+        });
+        let mut pops = 0u64;
+        while let Some(Entry { g, v, parent, .. }) = heap.pop() {
+            let vi = self.index(v);
+            if w.seen[vi] == stamp {
+                continue;
+            }
+            pops += 1;
+            if pops % 1024 == 0 && deadline.is_some_and(|d| Instant::now() >= d) {
+                return None;
+            }
+            if v != parent && !self.check(parent, v, free) {
+                continue;
+            }
+            (w.dist[vi], w.parent[vi], w.seen[vi]) = (g, parent, stamp);
+            if self.terminal(v) {
+                let mut path = vec![v];
+                let mut at = v;
+                while at != Vertex::Start {
+                    at = w.parent[self.index(at)];
+                    path.push(at);
+                }
+                path.reverse();
+                return Some((path, g));
+            }
+            self.edges(v, &mut out);
+            for &(u, c) in &out {
+                if w.seen[self.index(u)] != stamp {
+                    let f = g + c + self.heuristic(u, &mut w.h);
+                    heap.push(Entry {
+                        cost: f,
+                        g: g + c,
+                        v: u,
+                        parent: v,
+                    });
+                }
+            }
+        }
+        None
+    }
+
+    /// Is the edge from `a` to `b` free? Cached; changes of contact are free by construction.
+    fn check(
+        &mut self,
+        a: Vertex,
+        b: Vertex,
+        free: &mut dyn FnMut(&Self, Vertex, Vertex) -> bool,
+    ) -> bool {
+        let e = key(a, b);
+        if self.free.contains(&e) {
+            return true;
+        }
+        if self.invalid.contains(&e) {
+            return false;
+        }
+        if motion_contact(self, a, b).is_none() {
+            return true;
+        }
+        let ok = free(self, a, b);
+        if ok {
+            self.free.insert(e);
+        } else {
+            self.invalid.insert(e);
+        }
+        ok
+    }
+}
+
+/// The search's arrays, kept over one query's searches.
+struct Work {
+    dist: Vec<f64>,
+    parent: Vec<Vertex>,
+    seen: Vec<u32>,
+    stamp: u32,
+    h: Heuristic,
+}
+
+/// Joint distances to the nearest goal-entering configuration, cached per roadmap node and
+/// per transition (after the nodes), and the fewest changes of contact from each contact to
+/// a goal placement (`u32::MAX`: none).
+struct Heuristic {
+    targets: NearestTarget,
+    cache: Vec<f64>,
+    changes: Vec<u32>,
+}
+
+/// Breadth-first over the contacts, joined where the roadmap has a transition between them:
+/// the fewest changes of contact from each to one in `goal`.
+fn contact_changes(roadmap: &Roadmap, goal: &[bool]) -> Vec<u32> {
+    let n = roadmap.contacts.len();
+    let mut next: Vec<Vec<u32>> = vec![Vec::new(); n];
+    for t in &roadmap.transitions {
+        let [a, b] = t.contacts;
+        next[a as usize].push(b);
+        next[b as usize].push(a);
+    }
+    for v in &mut next {
+        v.sort_unstable();
+        v.dedup();
+    }
+    let mut changes = vec![u32::MAX; n];
+    let mut queue = std::collections::VecDeque::new();
+    for c in (0..n).filter(|&c| goal[c]) {
+        changes[c] = 0;
+        queue.push_back(c);
+    }
+    while let Some(c) = queue.pop_front() {
+        for &d in &next[c] {
+            if changes[d as usize] == u32::MAX {
+                changes[d as usize] = changes[c] + 1;
+                queue.push_back(d as usize);
+            }
+        }
+    }
+    changes
+}
+
+impl Heuristic {
+    fn nearest(&self, q: &[f64]) -> f64 {
+        self.targets.distance(q)
+    }
+
+    fn cached(&mut self, k: usize, q: &[f64]) -> f64 {
+        if self.cache[k].is_nan() {
+            self.cache[k] = self.nearest(q);
+        }
+        self.cache[k]
+    }
+}
+
+/// Runs one query on `roadmap`, which it extends by the start's contact and transitions for the
+/// time of the query and leaves as it was.
+pub fn query(
+    problem: &Problem,
+    contacts: &RigidContacts,
+    roadmap: &mut Roadmap,
+    params: &QueryParams,
+) -> Result<QueryOutcome, String> {
+    let i = contacts.object();
+    let start_pose = problem.start.objects[i];
+    let support = problem
+        .support_of(&start_pose)
+        .ok_or_else(|| format!("object {i} does not start on a support"))?;
+    let robot_goal = match &problem.goal.robot {
+        g if g.iter().all(|c| matches!(c, CoordGoal::Free)) => None,
+        g if g.iter().all(CoordGoal::is_fixed) => Some(g.iter().map(|c| c.project(0.0)).collect()),
+        _ => return Err("RMR* needs a robot goal that is all free or all fixed".into()),
+    };
+    let (n_contacts, n_transitions) = (roadmap.contacts.len(), roadmap.transitions.len());
+    let start_sigma = ContactState::Placed {
+        pose: start_pose,
+        support,
+    };
+    let sc = roadmap.add_contact(problem, contacts, start_sigma);
+    let grasps: Vec<(usize, usize)> = (0..n_contacts)
+        .filter(|&c| !roadmap.contacts[c].is_placed())
+        .map(|g| (sc, g))
+        .collect();
+    let docking = roadmap.connect_pairs(problem, contacts, &grasps, params.seed, Stream::Query);
+    roadmap.transitions.extend(docking);
+
+    let outcome = search_and_build(problem, contacts, roadmap, params, sc, robot_goal);
+    roadmap.contacts.truncate(n_contacts);
+    roadmap.valid.truncate(n_contacts);
+    roadmap.transitions.truncate(n_transitions);
+    Ok(outcome)
+}
+
+fn search_and_build(
+    problem: &Problem,
+    contacts: &RigidContacts,
+    roadmap: &Roadmap,
+    params: &QueryParams,
+    sc: usize,
+    robot_goal: Option<Vec<f64>>,
+) -> QueryOutcome {
+    let i = contacts.object();
+    let k = prm_star_k(roadmap.len(), problem.robot.dof()).max(1);
+    let goal_contacts: Vec<bool> = roadmap
+        .contacts
+        .iter()
+        .map(|sigma| match sigma {
+            ContactState::Placed { pose, .. } => {
+                problem.goal.objects[i].accepts(pose, problem.goal.tolerance)
+            }
+            ContactState::Held { .. } => false,
+        })
+        .collect();
+    let mut sides: HashMap<(u32, u32), Vec<(u32, u8)>> = HashMap::new();
+    for (t, tr) in roadmap.transitions.iter().enumerate() {
+        for s in 0..2 {
+            for &n in &tr.links[s] {
+                sides
+                    .entry((tr.contacts[s], n))
+                    .or_default()
+                    .push((t as u32, s as u8));
+            }
+        }
+    }
+    let start = problem.start.robot.clone();
+    let start_links = nearest(&roadmap.nodes, &start, k, |n| roadmap.is_valid(sc, n));
+    let goal_links = match &robot_goal {
+        None => Vec::new(),
+        Some(q) => (0..goal_contacts.len())
+            .filter(|&c| goal_contacts[c])
+            .map(|c| {
+                (
+                    c as u32,
+                    nearest(&roadmap.nodes, q, k, |n| roadmap.is_valid(c, n)),
+                )
+            })
+            .collect(),
+    };
+    let mut graph = Graph {
+        roadmap,
+        start,
+        start_contact: sc as u32,
+        start_links,
+        goal: robot_goal,
+        goal_links,
+        goal_contacts,
+        sides,
+        transition_cost: params.transition_cost,
+        invalid: HashSet::new(),
+        free: HashSet::new(),
+    };
+    let targets: Vec<Vec<f64>> = roadmap
+        .transitions
+        .iter()
+        .filter(|t| t.contacts.iter().any(|&c| graph.goal_contacts[c as usize]))
+        .map(|t| t.q.clone())
+        .collect();
+    let mut work = Work {
+        dist: Vec::new(),
+        parent: Vec::new(),
+        seen: Vec::new(),
+        stamp: 0,
+        h: Heuristic {
+            targets: NearestTarget::new(targets, problem.robot.dof()),
+            cache: vec![f64::NAN; roadmap.len() + roadmap.transitions.len()],
+            changes: contact_changes(roadmap, &graph.goal_contacts),
+        },
+    };
+    let mut out = QueryOutcome::default();
+    let mut checker = Checker::new(problem);
+    out.searches = 1;
+    let mut removed = Vec::new();
+    let mut checked = 0;
+    let found = graph.search(params.deadline, &mut work, &mut |g, a, b| {
+        checked += 1;
+        let c = motion_contact(g, a, b).expect("a motion");
+        let sigma = &roadmap.contacts[c as usize];
+        // Motions to a transition mostly collide next to it (the fingers sweep through the
+        // cube): checked from that end, they fail in a step or two.
+        let (a, b) = if matches!(b, Vertex::Side { .. }) {
+            (b, a)
+        } else {
+            (a, b)
+        };
+        let ok = edge_free(problem, contacts, &mut checker, sigma, (g.q(a), g.q(b)));
+        if !ok {
+            removed.push(RemovedEdge {
+                contact: *sigma,
+                from: g.q(a).to_vec(),
+                to: g.q(b).to_vec(),
+            });
+        }
+        ok
+    });
+    out.checked = checked;
+    out.removed = removed;
+    let Some((path, _)) = found else {
+        return out;
+    };
+    let mut runs = runs(&graph, &path);
+    let mut rng = stream(params.seed, Stream::Query, u64::MAX);
+    for run in &mut runs {
+        let sigma = roadmap.contacts[run.0 as usize];
+        shortcut(
+            problem,
+            contacts,
+            &mut checker,
+            &sigma,
+            &mut run.1,
+            params.shortcuts,
+            &mut rng,
+        );
+    }
+    let cost: f64 = runs
+        .iter()
+        .map(|(_, qs)| {
+            qs.windows(2)
+                .map(|w| joint_distance(&w[0], &w[1]))
+                .sum::<f64>()
+        })
+        .sum::<f64>()
+        + params.transition_cost * runs.len().saturating_sub(1) as f64;
+    out.trajectory = Some(trajectory(problem, contacts, roadmap, &runs, &params.label));
+    out.cost = Some(cost);
+    out
+}
+
+/// The contact the motion from `a` to `b` happens in; `None` for a change of contact.
+fn motion_contact(graph: &Graph, a: Vertex, b: Vertex) -> Option<u32> {
+    match (a, b) {
+        (Vertex::Side { t, .. }, Vertex::Side { t: u, .. }) if t == u => None,
+        (Vertex::Goal, w) | (w, Vertex::Goal) => graph.contact(w),
+        _ => graph.contact(a).or_else(|| graph.contact(b)),
+    }
+}
+
+/// The path as runs of configurations in one contact each; consecutive runs meet at a
+/// transition configuration.
+fn runs(graph: &Graph, path: &[Vertex]) -> Vec<(u32, Vec<Vec<f64>>)> {
+    let mut runs: Vec<(u32, Vec<Vec<f64>>)> = Vec::new();
+    for &v in path {
+        let c = match v {
+            Vertex::Goal => match runs.last() {
+                Some((c, _)) => *c,
+                None => continue,
+            },
+            _ => graph
+                .contact(v)
+                .expect("only the goal vertex has no contact"),
+        };
+        let q = graph.q(v).to_vec();
+        match runs.last_mut() {
+            Some((rc, qs)) if *rc == c => {
+                if qs.last() != Some(&q) {
+                    qs.push(q);
+                }
+            }
+            // A change of contact happens at one configuration, the transition's.
+            _ => runs.push((c, vec![q])),
+        }
+    }
+    runs
+}
+
+/// Held motions are cut into pieces this fraction of the resolution long, so that the object
+/// interpolated between them stays in the hand well within the validator's grasp tolerance.
+const HELD_STEP: f64 = 0.5;
+
+/// The motion from `a` to `b` in contact `sigma` as configurations: its two ends when the object
+/// rests; for a held object, points `HELD_STEP` resolutions apart carrying it along.
+fn motion(
+    problem: &Problem,
+    contacts: &RigidContacts,
+    sigma: &ContactState,
+    a: &[f64],
+    b: &[f64],
+) -> Vec<Config> {
+    let n = match sigma {
+        ContactState::Placed { .. } => 1,
+        ContactState::Held { .. } => {
+            let d = a
+                .iter()
+                .zip(b)
+                .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+            ((d / (HELD_STEP * problem.resolution)).ceil() as usize).max(1)
+        }
+    };
+    (0..=n)
+        .map(|k| {
+            let t = k as f64 / n as f64;
+            let q: Vec<f64> = a
+                .iter()
+                .zip(b)
+                .map(|(x, y)| mopl_core::space::lerp(*x, *y, t))
+                .collect();
+            contacts.config(problem, sigma, &q)
+        })
+        .collect()
+}
+
+/// Is the motion from `a` to `b` in contact `sigma` free (continuous check)?
+fn edge_free(
+    problem: &Problem,
+    contacts: &RigidContacts,
+    checker: &mut Checker,
+    sigma: &ContactState,
+    (a, b): (&[f64], &[f64]),
+) -> bool {
+    let scope = checker.scope(&contacts.contact(sigma));
+    motion(problem, contacts, sigma, a, b)
+        .windows(2)
+        .all(|w| checker.line_free(&w[0], &w[1], &scope))
+}
+
+/// Random shortcuts inside one contact's run: two points of it joined straight when that is
+/// free; the run's ends (transitions, start, goal) stay.
+fn shortcut(
+    problem: &Problem,
+    contacts: &RigidContacts,
+    checker: &mut Checker,
+    sigma: &ContactState,
+    qs: &mut Vec<Vec<f64>>,
+    attempts: usize,
+    rng: &mut Rng,
+) {
+    for _ in 0..attempts {
+        if qs.len() < 3 {
+            return;
+        }
+        let a = rng.random_range(0..qs.len() - 2);
+        let b = rng.random_range(a + 2..qs.len());
+        if edge_free(problem, contacts, checker, sigma, (&qs[a], &qs[b])) {
+            qs.drain(a + 1..b);
+        }
+    }
+}
+
+/// The runs as a trajectory: a transit per run at rest, a transfer per run in the hand. A held
+/// object's first and last poses are the placements it leaves and reaches, exactly, so that
+/// consecutive segments meet.
+fn trajectory(
+    problem: &Problem,
+    contacts: &RigidContacts,
+    roadmap: &Roadmap,
+    runs: &[(u32, Vec<Vec<f64>>)],
+    label: &str,
+) -> Trajectory {
+    let i = contacts.object();
+    let mut segments: Vec<Segment> = Vec::new();
+    for (k, (c, qs)) in runs.iter().enumerate() {
+        let sigma = &roadmap.contacts[*c as usize];
+        let mut waypoints = vec![contacts.config(problem, sigma, &qs[0])];
+        for w in qs.windows(2) {
+            waypoints.extend(
+                motion(problem, contacts, sigma, &w[0], &w[1])
+                    .into_iter()
+                    .skip(1),
+            );
+        }
+        if waypoints.len() < 2 {
+            waypoints.push(waypoints[0].clone());
+        }
+        if !sigma.is_placed() {
+            let placed = |r: Option<&(u32, Vec<Vec<f64>>)>| {
+                r.and_then(|(c, _)| match roadmap.contacts[*c as usize] {
+                    ContactState::Placed { pose, .. } => Some(pose),
+                    ContactState::Held { .. } => None,
+                })
+            };
+            if let Some(p) = placed(k.checked_sub(1).and_then(|j| runs.get(j))) {
+                waypoints[0].objects[i] = p;
+            }
+            if let Some(p) = placed(runs.get(k + 1)) {
+                let last = waypoints.len() - 1;
+                waypoints[last].objects[i] = p;
+            }
+        }
+        let kind = if sigma.is_placed() {
+            PrimitiveKind::Transit
+        } else {
+            PrimitiveKind::Transfer
+        };
+        segments.push(Segment {
+            primitive: label.to_owned(),
+            kind,
+            contact: contacts.contact(sigma),
+            waypoints,
+        });
+    }
+    Trajectory { segments }
+}

@@ -1,0 +1,314 @@
+//! RMR*'s offline phase, `buildRoadmap(N_c, N_i, N_t)` with the paper's Section IV-B speed-ups:
+//! one PRM* of N_i nodes in the scene without the object, whose nodes are then tested per
+//! sampled contact for the object's pairs only, and N_t transition attempts per pair of
+//! contacts, each joined to both contacts' roadmaps. Edges are not checked here: queries check
+//! them lazily.
+//!
+//! Determinism: every random draw comes from a ChaCha stream of its own — node i, contact i,
+//! the pair (a, b) — keyed by the seed, and results are gathered in index order, so the
+//! roadmap is the same bit for bit whatever the number of threads rayon runs.
+
+use mopl_core::collision::CheckScope;
+use mopl_core::space::joint_distance;
+use mopl_core::{Iso3, Problem, Rng};
+use rand::SeedableRng;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::contact::{ContactState, RigidContacts, uniform};
+
+/// The random streams of the build, one per kind of draw.
+#[derive(Clone, Copy)]
+#[repr(u64)]
+pub(crate) enum Stream {
+    Node = 1,
+    Contact = 2,
+    Transition = 3,
+    Query = 4,
+}
+
+/// The generator of draw `index` of kind `kind` for `seed`.
+pub(crate) fn stream(seed: u64, kind: Stream, index: u64) -> Rng {
+    let mut rng = Rng::seed_from_u64(seed);
+    rng.set_stream(((kind as u64) << 56) ^ index);
+    rng
+}
+
+/// Sizes of the roadmap: N_c contacts, N_i nodes, N_t transition attempts per pair.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Sizes {
+    /// N_c.
+    pub contacts: usize,
+    /// N_i.
+    pub nodes: usize,
+    /// N_t.
+    pub transitions: usize,
+}
+
+impl Sizes {
+    /// The paper's sweep: N_c = 10n, N_i = 100n, N_t = n.
+    pub fn sweep(n: usize) -> Sizes {
+        Sizes {
+            contacts: 10 * n,
+            nodes: 100 * n,
+            transitions: n,
+        }
+    }
+}
+
+/// A transition configuration between two contacts and the roadmap nodes it is joined to in
+/// each.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Transition {
+    /// The robot's joints.
+    pub q: Vec<f64>,
+    /// The two contacts (indices into the roadmap's contacts).
+    pub contacts: [u32; 2],
+    /// Per side, the nodes valid in that contact it connects to.
+    pub links: [Vec<u32>; 2],
+}
+
+/// The manipulation roadmap (V, E) of Algorithm `buildRoadmap`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Roadmap {
+    /// The seed it was built from.
+    pub seed: u64,
+    /// Its sizes.
+    pub sizes: Sizes,
+    /// The shared PRM*'s nodes, free of obstacles and of self-collision without the object.
+    pub nodes: Vec<Vec<f64>>,
+    /// The shared PRM*'s neighbours of every node (symmetric, ascending).
+    pub neighbours: Vec<Vec<u32>>,
+    /// The sampled contacts Σ_S.
+    pub contacts: Vec<ContactState>,
+    /// Per contact, a bit per node: is it valid with the object in that contact?
+    pub valid: Vec<Vec<u64>>,
+    /// Sampled transitions between pairs of contacts.
+    pub transitions: Vec<Transition>,
+}
+
+/// k of k-nearest PRM* (Karaman and Frazzoli): e (1 + 1/d) ln n, which keeps the roadmap
+/// asymptotically optimal.
+pub fn prm_star_k(n: usize, dof: usize) -> usize {
+    if n < 2 {
+        return 0;
+    }
+    let k = std::f64::consts::E * (1.0 + 1.0 / dof as f64) * (n as f64).ln();
+    (k.ceil() as usize).min(n - 1)
+}
+
+/// Bit `i` of a bitset.
+pub fn bit(set: &[u64], i: usize) -> bool {
+    set[i / 64] >> (i % 64) & 1 == 1
+}
+
+/// The bits as a bitset.
+fn pack(bits: &[bool]) -> Vec<u64> {
+    bits.chunks(64)
+        .map(|w| {
+            w.iter()
+                .enumerate()
+                .fold(0u64, |acc, (b, &on)| acc | (u64::from(on) << b))
+        })
+        .collect()
+}
+
+/// The `k` nodes nearest to `q` (joint-space Euclidean) among those `keep` accepts, nearest
+/// first, ties by index; linear scan (the roadmaps are a few thousand nodes).
+pub fn nearest(nodes: &[Vec<f64>], q: &[f64], k: usize, keep: impl Fn(usize) -> bool) -> Vec<u32> {
+    let mut best: Vec<(f64, u32)> = Vec::with_capacity(k + 1);
+    for (i, n) in nodes.iter().enumerate() {
+        if !keep(i) {
+            continue;
+        }
+        let d = joint_distance(n, q);
+        if best.len() == k && d >= best[k - 1].0 {
+            continue;
+        }
+        let at = best.partition_point(|(e, _)| *e <= d);
+        best.insert(at, (d, i as u32));
+        best.truncate(k);
+    }
+    best.into_iter().map(|(_, i)| i).collect()
+}
+
+impl Roadmap {
+    /// buildRoadmap(N_c, N_i, N_t) for the object of `contacts` in `problem`.
+    pub fn build(problem: &Problem, contacts: &RigidContacts, sizes: Sizes, seed: u64) -> Roadmap {
+        let robot = &*problem.robot;
+        let links = || vec![Iso3::identity(); robot.links().len()];
+        // The shared PRM*: nodes free without the object (it is tested per contact below).
+        let mut empty = problem.start.objects.clone();
+        empty[contacts.object()] = far_away();
+        let nodes: Vec<Vec<f64>> = (0..sizes.nodes as u64)
+            .into_par_iter()
+            .map_init(links, |buf, i| {
+                let mut rng = stream(seed, Stream::Node, i);
+                (0..1000).find_map(|_| {
+                    let q = uniform(problem, &mut rng);
+                    robot.link_poses(&q, buf);
+                    problem
+                        .world
+                        .is_free(buf, &empty, CheckScope::ALL)
+                        .then_some(q)
+                })
+            })
+            .collect::<Vec<_>>()
+            .into_iter()
+            .flatten()
+            .collect();
+        let k = prm_star_k(nodes.len(), robot.dof());
+        let near: Vec<Vec<u32>> = (0..nodes.len())
+            .into_par_iter()
+            .map(|i| nearest(&nodes, &nodes[i], k, |j| j != i))
+            .collect();
+        let mut neighbours = vec![Vec::new(); nodes.len()];
+        for (i, ns) in near.iter().enumerate() {
+            for &j in ns {
+                neighbours[i].push(j);
+                neighbours[j as usize].push(i as u32);
+            }
+        }
+        for n in &mut neighbours {
+            n.sort_unstable();
+            n.dedup();
+        }
+
+        let sampled: Vec<ContactState> = (0..sizes.contacts as u64)
+            .into_par_iter()
+            .map(|i| contacts.sample_contact(problem, &mut stream(seed, Stream::Contact, i)))
+            .collect::<Vec<_>>()
+            .into_iter()
+            .flatten()
+            .collect();
+        let valid: Vec<Vec<u64>> = sampled
+            .iter()
+            .map(|sigma| validity(problem, contacts, sigma, &nodes))
+            .collect();
+
+        let mut roadmap = Roadmap {
+            seed,
+            sizes,
+            nodes,
+            neighbours,
+            contacts: sampled,
+            valid,
+            transitions: Vec::new(),
+        };
+        let placed: Vec<usize> = (0..roadmap.contacts.len())
+            .filter(|&c| roadmap.contacts[c].is_placed())
+            .collect();
+        let held: Vec<usize> = (0..roadmap.contacts.len())
+            .filter(|&c| !roadmap.contacts[c].is_placed())
+            .collect();
+        let pairs: Vec<(usize, usize)> = placed
+            .iter()
+            .flat_map(|&p| held.iter().map(move |&g| (p, g)))
+            .collect();
+        roadmap.transitions =
+            roadmap.connect_pairs(problem, contacts, &pairs, seed, Stream::Transition);
+        roadmap
+    }
+
+    /// Number of nodes of the shared PRM*.
+    pub fn len(&self) -> usize {
+        self.nodes.len()
+    }
+
+    /// True when the shared PRM* has no node.
+    pub fn is_empty(&self) -> bool {
+        self.nodes.is_empty()
+    }
+
+    /// Is node `n` valid in contact `c`?
+    pub fn is_valid(&self, c: usize, n: usize) -> bool {
+        bit(&self.valid[c], n)
+    }
+
+    /// Adds contact `sigma` (for example a query's start) with its node validity; its index.
+    pub fn add_contact(
+        &mut self,
+        problem: &Problem,
+        contacts: &RigidContacts,
+        sigma: ContactState,
+    ) -> usize {
+        self.valid
+            .push(validity(problem, contacts, &sigma, &self.nodes));
+        self.contacts.push(sigma);
+        self.contacts.len() - 1
+    }
+
+    /// connectRoadmaps for each pair: up to N_t transition attempts, each success joined to the
+    /// k nearest valid nodes of both contacts. A pair whose first attempts all fail is given up
+    /// (IK's reach hardly depends on the seed). Pair `i`'s draws come from stream `(kind, i)`.
+    pub(crate) fn connect_pairs(
+        &self,
+        problem: &Problem,
+        contacts: &RigidContacts,
+        pairs: &[(usize, usize)],
+        seed: u64,
+        kind: Stream,
+    ) -> Vec<Transition> {
+        let k = prm_star_k(self.nodes.len(), problem.robot.dof()).max(1);
+        let tries = self.sizes.transitions;
+        let links = || vec![Iso3::identity(); problem.robot.links().len()];
+        pairs
+            .par_iter()
+            .enumerate()
+            .map_init(links, |buf, (i, &(a, b))| {
+                let mut rng = stream(seed, kind, i as u64);
+                let (sa, sb) = (&self.contacts[a], &self.contacts[b]);
+                let mut out = Vec::new();
+                let mut failed = 0;
+                for _ in 0..tries {
+                    match contacts.sample_transition(problem, sa, sb, &mut rng, buf) {
+                        Some(q) => {
+                            let side =
+                                |c: usize| nearest(&self.nodes, &q, k, |n| self.is_valid(c, n));
+                            out.push(Transition {
+                                links: [side(a), side(b)],
+                                q,
+                                contacts: [a as u32, b as u32],
+                            });
+                        }
+                        None => failed += 1,
+                    }
+                    if out.is_empty() && failed >= GIVE_UP {
+                        break;
+                    }
+                }
+                out
+            })
+            .collect::<Vec<_>>()
+            .into_iter()
+            .flatten()
+            .collect()
+    }
+}
+
+/// Failed transition attempts after which a pair with none is given up.
+const GIVE_UP: usize = 3;
+
+/// Which nodes are valid with the object in `sigma`: the object's pairs only, the robot being
+/// free already.
+fn validity(
+    problem: &Problem,
+    contacts: &RigidContacts,
+    sigma: &ContactState,
+    nodes: &[Vec<f64>],
+) -> Vec<u64> {
+    let allowed = contacts.allowed(problem, sigma);
+    let links = || vec![Iso3::identity(); problem.robot.links().len()];
+    let ok: Vec<bool> = nodes
+        .par_iter()
+        .map_init(links, |buf, q| {
+            contacts.object_free(problem, sigma, q, &allowed, buf)
+        })
+        .collect();
+    pack(&ok)
+}
+
+/// An object pose no link can reach: the object left out of the scene.
+fn far_away() -> mopl_core::ObjectPose {
+    mopl_core::ObjectPose::new(1e6, 1e6, 1e6, 0.0)
+}

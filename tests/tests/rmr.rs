@@ -1,0 +1,292 @@
+//! RMR* on the bundled cube tasks: the laws of its contact sampling (placements rest on a
+//! support face down, grasps fit between the fingers), transitions that realise both contacts,
+//! lazy checking that removes only colliding edges, small tasks solved and validated with
+//! their cost recomputed, and the same roadmap and plan whatever the number of threads.
+
+use mopl_core::collision::CheckScope;
+use mopl_core::cost::check_cost;
+use mopl_core::validate::{ValidationOptions, ViolationKind, validate_motion};
+use mopl_core::{Iso3, PrimitiveKind, Rng, Segment, Vec3};
+use mopl_planners::rmr::contact::HOLD_TOLERANCE;
+use mopl_planners::rmr::{ContactState, RmrStar, RmrStarParams, Roadmap, Sizes};
+use mopl_scenarios::Built;
+use mopl_tests::{build_str, run, solved};
+use rand::SeedableRng;
+
+/// Bundled task `k` with the size step `n` instead of the paper's 25: small roadmaps solve the
+/// single-grasp tasks in a fraction of a second.
+fn task(k: usize, n: usize) -> Built {
+    let name = format!("rmr_cube_{k}");
+    let text = mopl_scenarios::bundled::get(&name).expect("bundled");
+    assert!(text.contains("n: 25,"), "{name} sets n: 25");
+    build_str(&text.replace("n: 25,", &format!("n: {n},")), &name)
+}
+
+fn planner(n: usize) -> RmrStar {
+    RmrStar::new(
+        "rmr_star",
+        RmrStarParams {
+            n,
+            placements: vec!["upper".into(), "box".into()],
+            ..RmrStarParams::default()
+        },
+    )
+    .expect("valid parameters")
+}
+
+#[test]
+fn placements_rest_face_down_on_their_support_and_grasps_fit_the_gripper() {
+    let b = task(1, 5);
+    let p = &b.problem;
+    let contacts = planner(5).contacts(p).expect("a cube");
+    assert_eq!(
+        contacts.counts(),
+        (6, 24),
+        "six faces to rest on, 24 ways to grasp"
+    );
+    let mut rng = Rng::seed_from_u64(7);
+    let (mut placed, mut held) = (0, 0);
+    for _ in 0..400 {
+        match contacts
+            .sample_contact(p, &mut rng)
+            .expect("a placement clear of obstacles")
+        {
+            ContactState::Placed { pose, support } => {
+                placed += 1;
+                let s = &p.supports[support];
+                assert!(["upper", "box"].contains(&s.name.as_str()), "{}", s.name);
+                assert!(s.holds(&pose, 1e-12), "{pose:?} is off {}", s.name);
+                assert!(p.world.object_obstacle_contact(0, &pose).is_none());
+                // One of the cube's axes points straight down: it rests on a face.
+                let r = pose.rotation();
+                let down = [Vec3::x(), Vec3::y(), Vec3::z()]
+                    .iter()
+                    .flat_map(|a| [r * a, -(r * a)])
+                    .map(|a| a.z)
+                    .fold(f64::INFINITY, f64::min);
+                assert!((down + 1.0).abs() < 1e-9, "no face down at {pose:?}");
+            }
+            ContactState::Held { grasp } => {
+                held += 1;
+                // The cube's extent across the fingers (the tool's y axis) fits the opening
+                // less the margins, and the grasp centre lies inside the cube.
+                let y = grasp.rotation.inverse() * Vec3::y();
+                let width = 2.0 * 0.03 * (y.x.abs() + y.y.abs() + y.z.abs());
+                assert!(width <= 0.08 - 2.0 * 0.005 + 1e-12, "width {width}");
+                let centre = grasp.inverse().translation.vector;
+                assert!(centre.iter().all(|c| c.abs() <= 0.03 + 1e-12), "{centre:?}");
+            }
+        }
+    }
+    assert!(
+        placed > 150 && held > 150,
+        "{placed} placements, {held} grasps"
+    );
+}
+
+#[test]
+fn transitions_hold_the_object_where_the_placement_puts_it() {
+    let b = task(1, 5);
+    let p = &b.problem;
+    let contacts = planner(5).contacts(p).expect("a cube");
+    let mut rng = Rng::seed_from_u64(3);
+    let mut links = vec![Iso3::identity(); p.robot.links().len()];
+    let (mut tried, mut found) = (0, 0);
+    while found < 20 && tried < 20_000 {
+        tried += 1;
+        let (Some(a), b) = (
+            contacts.sample_placement(p, &mut rng),
+            contacts.sample_grasp(&mut rng),
+        ) else {
+            continue;
+        };
+        let Some(q) = contacts.sample_transition(p, &a, &b, &mut rng, &mut links) else {
+            continue;
+        };
+        found += 1;
+        let ContactState::Placed { pose, .. } = a else {
+            unreachable!()
+        };
+        // The hand holds the cube exactly where it rests, and both contacts are valid there.
+        let held = contacts.object_pose(p, &b, &q);
+        assert!(
+            held.max_delta(&pose) <= HOLD_TOLERANCE,
+            "{held:?} vs {pose:?}"
+        );
+        assert!(p.robot.within_limits(&q, 0.0));
+        assert!(contacts.valid(p, &b, &q, &mut links), "not valid holding");
+        let allowed = contacts.allowed(p, &b);
+        let c = contacts.config(p, &a, &q);
+        p.robot.link_poses(&q, &mut links);
+        let scope = CheckScope {
+            moving_objects: None,
+            allowed: &allowed,
+            only_object: None,
+        };
+        assert!(
+            p.world.is_free(&links, &c.objects, scope),
+            "not valid at rest"
+        );
+        // Two placements (or two grasps) have no transition.
+        assert!(
+            contacts
+                .sample_transition(p, &a, &a, &mut rng, &mut links)
+                .is_none()
+        );
+        assert!(
+            contacts
+                .sample_transition(p, &b, &b, &mut rng, &mut links)
+                .is_none()
+        );
+    }
+    assert_eq!(found, 20, "20 transitions in {tried} tries");
+}
+
+#[test]
+fn lazy_checking_removes_only_colliding_edges_and_keeps_a_valid_path() {
+    let b = task(1, 5);
+    let p = &b.problem;
+    let rmr = planner(5);
+    let contacts = rmr.contacts(p).expect("a cube");
+    let mut roadmap = rmr.build_roadmap(p, 11).expect("a roadmap");
+    let before = roadmap.clone();
+    let found = rmr.query(p, &mut roadmap, 11, None).expect("a query");
+    assert_eq!(roadmap, before, "a query leaves the roadmap as it was");
+    let plan = found.trajectory.expect("task 1 solved");
+    mopl_core::validate(p, &plan, &ValidationOptions::default()).expect("a valid plan");
+    check_cost(&plan, 3.0, found.cost.expect("a cost")).expect("the claimed cost");
+    assert!(
+        !found.removed.is_empty(),
+        "some edge collided (else the test shows nothing)"
+    );
+    // Every edge the search dropped collides, as the independent validator sees it.
+    for e in &found.removed {
+        let contact = contacts.contact(&e.contact);
+        let kind = match contact {
+            mopl_core::Contact::Free => PrimitiveKind::Transit,
+            _ => PrimitiveKind::Transfer,
+        };
+        // The motion as the planner checked it: a held object follows the hand, so its
+        // motion is cut into pieces half a resolution long.
+        let pieces = if e.contact.is_placed() {
+            1
+        } else {
+            let d = e
+                .from
+                .iter()
+                .zip(&e.to)
+                .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+            (d / (0.5 * p.resolution)).ceil().max(1.0) as usize
+        };
+        let waypoints = (0..=pieces)
+            .map(|k| {
+                let t = k as f64 / pieces as f64;
+                let q: Vec<f64> = e
+                    .from
+                    .iter()
+                    .zip(&e.to)
+                    .map(|(x, y)| x + (y - x) * t)
+                    .collect();
+                contacts.config(p, &e.contact, &q)
+            })
+            .collect();
+        let seg = Segment {
+            primitive: "edge".into(),
+            kind,
+            contact,
+            waypoints,
+        };
+        let opts = ValidationOptions {
+            grasp_tolerance: f64::INFINITY,
+            ..ValidationOptions::default()
+        };
+        match validate_motion(p, &[seg], &opts) {
+            Err(v) => assert!(
+                matches!(v.kind, ViolationKind::Collision { .. }),
+                "removed edge fails for another reason: {v}"
+            ),
+            Ok(_) => panic!("a removed edge is free: {e:?}"),
+        }
+    }
+}
+
+#[test]
+fn single_grasp_and_regrasp_tasks_are_solved_validated_and_costed() {
+    // Task 1 (lower → upper table) and task 3 (into the box) with one grasp; task 2 (bottom
+    // up) needs a regrasp on a table.
+    for (k, n, seed, transfers) in [(1, 5, 1, 1), (3, 5, 2, 1), (2, 6, 2, 2)] {
+        let b = task(k, n);
+        let outcome = run(&b, seed);
+        let what = format!("rmr_cube_{k}, n = {n}, seed {seed}");
+        let plan = solved(&outcome, &what);
+        mopl_core::validate(&b.problem, &plan, &ValidationOptions::default())
+            .unwrap_or_else(|v| panic!("{what}: {v}"));
+        let cost = outcome.stats.cost.expect("RMR* claims a cost");
+        check_cost(&plan, 3.0, cost).unwrap_or_else(|e| panic!("{what}: {e}"));
+        assert_eq!(plan.primitive_counts().2, transfers, "{what}");
+        assert!(outcome.stats.roadmap_s > 0.0 && outcome.stats.query_s > 0.0);
+    }
+}
+
+#[test]
+fn the_same_seed_gives_the_same_roadmap_and_plan_with_one_and_two_threads() {
+    let b = task(1, 4);
+    let rmr = planner(4);
+    let on = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("a thread pool");
+        pool.install(|| {
+            let mut roadmap = rmr.build_roadmap(&b.problem, 5).expect("a roadmap");
+            let found = rmr
+                .query(&b.problem, &mut roadmap, 5, None)
+                .expect("a query");
+            (roadmap, found.trajectory, found.cost)
+        })
+    };
+    let (one, two) = (on(1), on(2));
+    assert_eq!(one.0, two.0, "roadmaps differ");
+    assert!(one.1.is_some(), "task 1 solved");
+    assert_eq!(one.1, two.1, "plans differ");
+    assert_eq!(one.2.map(f64::to_bits), two.2.map(f64::to_bits));
+    // And the sizes are the paper's: N_c = 10n, N_i = 100n.
+    assert_eq!(one.0.sizes, Sizes::sweep(4));
+    assert!(one.0.len() == 400 && one.0.contacts.len() <= 40);
+    let _: &Roadmap = &one.0;
+}
+
+#[test]
+fn what_rmr_star_cannot_take_is_a_clear_scenario_error() {
+    let text = mopl_scenarios::bundled::get("rmr_cube_1").expect("bundled");
+    let load = |t: String| {
+        mopl_scenarios::load_str(&t, "cube.ron", None)
+            .and_then(|s| s.build(&mopl_scenarios::Registry::with_defaults()))
+            .map(|_| ())
+            .expect_err("refused")
+            .to_string()
+    };
+    let e = load(text.replace(
+        r#"placements: ["upper", "box"]"#,
+        r#"placements: ["shelf"]"#,
+    ));
+    assert!(
+        e.contains("cube.ron:") && e.contains("no support `shelf`"),
+        "{e}"
+    );
+    let e = load(text.replace(
+        "shape: Cuboid(half_extents: (0.03, 0.03, 0.03))",
+        "shape: Cylinder(radius: 0.03, half_height: 0.03)",
+    ));
+    assert!(e.contains("RMR* grasps and places cuboids"), "{e}");
+    let e = load(text.replace(
+        r#"placements: ["upper", "box"]"#,
+        r#"placements: ["upper", "box"], gripper: (opening: 0.05)"#,
+    ));
+    assert!(
+        e.contains("fits between the gripper's fingers (opening 0.05 m)"),
+        "{e}"
+    );
+    let e = load(text.replace("transition_cost: 3.0", "transition_cost: 0.0"));
+    assert!(e.contains("transition_cost must be > 0"), "{e}");
+}
