@@ -166,6 +166,41 @@ impl<'a> Checker<'a> {
         true
     }
 
+    /// Is the motion through `waypoints` free under `scope`, each piece at most one resolution
+    /// step long (a held object's motion, its poses from the arm)? A few waypoints are probed
+    /// first, coarse to fine; then the pieces are walked with the clearance carried from one
+    /// to the next, as `line_free` walks its own steps.
+    pub fn path_free(&mut self, waypoints: &[Config], scope: &Scope) -> bool {
+        let Some(first) = waypoints.first() else {
+            return true;
+        };
+        let n = waypoints.len() - 1;
+        let mut denom = 2;
+        while denom <= n.min(PROBES) {
+            for k in (1..denom).step_by(2) {
+                if !self.free_in(&waypoints[k * n / denom], scope) {
+                    return false;
+                }
+            }
+            denom *= 2;
+        }
+        let cap = waypoints
+            .windows(2)
+            .map(|w| 2.0 * self.displacement(&w[0], &w[1], scope))
+            .fold(0.0, f64::max);
+        let mut ca = self.clearance(first, scope, cap);
+        if ca <= 0.0 {
+            return false;
+        }
+        for w in waypoints.windows(2) {
+            match self.step(&w[0], ca, &w[1], scope) {
+                Some(cb) => ca = cb,
+                None => return false,
+            }
+        }
+        true
+    }
+
     /// Discrete checks inside the line from `a` to `b` (`n` resolution steps long), coarse to
     /// fine (1/2, 1/4, 3/4, …), at most [`PROBES`] of them; `c` is scratch space.
     fn probes_free(

@@ -1,6 +1,6 @@
 //! MOPL on a hand-built MOBILE BLOCKED problem (no scenario file; the settings of the bundled
 //! scenario): plans validate, seeds reproduce, and the bucketed nearest-neighbour index gives
-//! the same search as the linear scan.
+//! the same search as the linear scan; the checker's path walk is sound.
 
 use std::sync::Arc;
 use std::time::Duration;
@@ -208,4 +208,39 @@ fn same_seed_same_plan() {
         run(7, NnKind::Bucketed).trajectory,
         run(7, NnKind::Bucketed).trajectory
     );
+}
+
+#[test]
+fn walking_a_path_is_sound_and_not_vacuous() {
+    // Checker::path_free over a straight line cut into resolution steps: when it says free,
+    // every point of the line, sampled 40 times finer, is free; and some lines are not.
+    use rand::{RngExt, SeedableRng};
+    let p = mobile_blocked();
+    let mut checker = mopl_planners::extend::Checker::new(&p);
+    let scope = checker.scope(&mopl_core::Contact::Free);
+    let mut rng = mopl_core::Rng::seed_from_u64(9);
+    let (mut free, mut blocked) = (0, 0);
+    for _ in 0..300 {
+        let at = |rng: &mut mopl_core::Rng| mopl_core::Config {
+            robot: vec![rng.random_range(-2.3..2.3), rng.random_range(-2.3..2.3)],
+            objects: p.start.objects.clone(),
+        };
+        let (a, b) = (at(&mut rng), at(&mut rng));
+        let n = mopl_planners::extend::steps(&a, &b, p.resolution);
+        let path: Vec<_> = (0..=n).map(|k| a.lerp(&b, k as f64 / n as f64)).collect();
+        if checker.path_free(&path, &scope) {
+            free += 1;
+            for k in 0..=40 * n {
+                let c = a.lerp(&b, k as f64 / (40 * n) as f64);
+                assert!(
+                    checker.free_all(&c),
+                    "path_free passed a collision at {c:?}"
+                );
+            }
+            assert!(checker.line_free(&a, &b, &scope), "line_free disagrees");
+        } else {
+            blocked += 1;
+        }
+    }
+    assert!(free > 20 && blocked > 20, "{free} free, {blocked} blocked");
 }

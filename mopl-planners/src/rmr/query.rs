@@ -5,7 +5,7 @@
 //! search repeated), and the path's simplification within each contact.
 
 use std::cmp::Ordering;
-use std::collections::{BinaryHeap, HashMap, HashSet};
+use std::collections::{BinaryHeap, HashSet};
 use std::time::Instant;
 
 use mopl_core::space::joint_distance;
@@ -111,8 +111,10 @@ struct Graph<'r> {
     goal_links: Vec<(u32, Vec<u32>)>,
     /// Per contact: is it a placement in the goal region?
     goal_contacts: Vec<bool>,
-    /// The transition sides joined to each (contact, node).
-    sides: HashMap<(u32, u32), Vec<(u32, u8)>>,
+    /// The transition sides joined to each (contact, node): those of key c·N + n are
+    /// `side_list[side_start[key]..side_start[key + 1]]`.
+    side_start: Vec<u32>,
+    side_list: Vec<(u32, u8)>,
     transition_cost: f64,
     /// Edges found colliding, and edges found free (unordered vertex pairs).
     invalid: HashSet<(Vertex, Vertex)>,
@@ -170,8 +172,10 @@ impl Graph<'_> {
                         motion(out, Vertex::Node { c, n: m });
                     }
                 }
-                if let Some(sides) = self.sides.get(&(c, n)) {
-                    for &(t, s) in sides {
+                let key = c as usize * r.len() + n as usize;
+                let (from, to) = (self.side_start[key], self.side_start[key + 1]);
+                {
+                    for &(t, s) in &self.side_list[from as usize..to as usize] {
                         motion(out, Vertex::Side { t, s });
                     }
                 }
@@ -249,9 +253,15 @@ impl Graph<'_> {
             return f64::INFINITY;
         }
         let d = match v {
-            Vertex::Node { n, .. } => h.cached(n as usize, q),
+            Vertex::Node { n, .. } => {
+                let goal = h.cached(n as usize, q);
+                goal.max(h.exit(&self.roadmap.transitions, c as usize, n as usize, q))
+            }
+            // A transition is an exit of its contact.
             Vertex::Side { t, .. } => h.cached(self.roadmap.len() + t as usize, q),
-            _ => h.nearest(q),
+            _ => h
+                .nearest(q)
+                .max(h.exit_distance(&self.roadmap.transitions, c as usize, q)),
         };
         d + f64::from(changes) * self.transition_cost
     }
@@ -361,12 +371,16 @@ struct Work {
 }
 
 /// Joint distances to the nearest goal-entering configuration, cached per roadmap node and
-/// per transition (after the nodes), and the fewest changes of contact from each contact to
-/// a goal placement (`u32::MAX`: none).
+/// per transition (after the nodes); the fewest changes of contact from each contact to a goal
+/// placement (`u32::MAX`: none); and per contact its exits — the transitions to contacts from
+/// which the goal can be reached — with each node's distance to the nearest, cached.
 struct Heuristic {
     targets: NearestTarget,
     cache: Vec<f64>,
     changes: Vec<u32>,
+    exits: Vec<Vec<u32>>,
+    exit_cache: Vec<Vec<f64>>,
+    nodes: usize,
 }
 
 /// Breadth-first over the contacts, joined where the roadmap has a transition between them:
@@ -403,6 +417,25 @@ fn contact_changes(roadmap: &Roadmap, goal: &[bool]) -> Vec<u32> {
 impl Heuristic {
     fn nearest(&self, q: &[f64]) -> f64 {
         self.targets.distance(q)
+    }
+
+    /// The distance from `q` to the nearest exit of contact `c`.
+    fn exit_distance(&self, transitions: &[Transition], c: usize, q: &[f64]) -> f64 {
+        self.exits[c]
+            .iter()
+            .map(|&t| joint_distance(q, &transitions[t as usize].q))
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// [`Heuristic::exit_distance`] of node `n` (at `q`) in contact `c`, cached.
+    fn exit(&mut self, transitions: &[Transition], c: usize, n: usize, q: &[f64]) -> f64 {
+        if self.exit_cache[c].is_empty() {
+            self.exit_cache[c] = vec![f64::NAN; self.nodes];
+        }
+        if self.exit_cache[c][n].is_nan() {
+            self.exit_cache[c][n] = self.exit_distance(transitions, c, q);
+        }
+        self.exit_cache[c][n]
     }
 
     fn cached(&mut self, k: usize, q: &[f64]) -> f64 {
@@ -471,14 +504,27 @@ fn search_and_build(
             ContactState::Held { .. } => false,
         })
         .collect();
-    let mut sides: HashMap<(u32, u32), Vec<(u32, u8)>> = HashMap::new();
+    // The sides joined to each (contact, node), as one array sorted by key (counting sort).
+    let key = |c: u32, n: u32| c as usize * roadmap.len() + n as usize;
+    let mut side_start = vec![0u32; roadmap.contacts.len() * roadmap.len() + 1];
+    for tr in &roadmap.transitions {
+        for s in 0..2 {
+            for &n in &tr.links[s] {
+                side_start[key(tr.contacts[s], n) + 1] += 1;
+            }
+        }
+    }
+    for k in 1..side_start.len() {
+        side_start[k] += side_start[k - 1];
+    }
+    let mut fill = side_start.clone();
+    let mut side_list = vec![(0u32, 0u8); *side_start.last().unwrap_or(&0) as usize];
     for (t, tr) in roadmap.transitions.iter().enumerate() {
         for s in 0..2 {
             for &n in &tr.links[s] {
-                sides
-                    .entry((tr.contacts[s], n))
-                    .or_default()
-                    .push((t as u32, s as u8));
+                let k = key(tr.contacts[s], n);
+                side_list[fill[k] as usize] = (t as u32, s as u8);
+                fill[k] += 1;
             }
         }
     }
@@ -504,7 +550,8 @@ fn search_and_build(
         goal: robot_goal,
         goal_links,
         goal_contacts,
-        sides,
+        side_start,
+        side_list,
         transition_cost: params.transition_cost,
         invalid: HashSet::new(),
         free: HashSet::new(),
@@ -515,6 +562,17 @@ fn search_and_build(
         .filter(|t| t.contacts.iter().any(|&c| graph.goal_contacts[c as usize]))
         .map(|t| t.q.clone())
         .collect();
+    let changes = contact_changes(roadmap, &graph.goal_contacts);
+    let mut exits: Vec<Vec<u32>> = vec![Vec::new(); roadmap.contacts.len()];
+    for (t, tr) in roadmap.transitions.iter().enumerate() {
+        let [a, b] = tr.contacts;
+        if changes[b as usize] != u32::MAX {
+            exits[a as usize].push(t as u32);
+        }
+        if changes[a as usize] != u32::MAX {
+            exits[b as usize].push(t as u32);
+        }
+    }
     let mut work = Work {
         dist: Vec::new(),
         parent: Vec::new(),
@@ -523,7 +581,10 @@ fn search_and_build(
         h: Heuristic {
             targets: NearestTarget::new(targets, problem.robot.dof()),
             cache: vec![f64::NAN; roadmap.len() + roadmap.transitions.len()],
-            changes: contact_changes(roadmap, &graph.goal_contacts),
+            exits,
+            exit_cache: vec![Vec::new(); roadmap.contacts.len()],
+            nodes: roadmap.len(),
+            changes,
         },
     };
     let mut out = QueryOutcome::default();
@@ -667,9 +728,11 @@ fn edge_free(
     (a, b): (&[f64], &[f64]),
 ) -> bool {
     let scope = checker.scope(&contacts.contact(sigma));
-    motion(problem, contacts, sigma, a, b)
-        .windows(2)
-        .all(|w| checker.line_free(&w[0], &w[1], &scope))
+    let path = motion(problem, contacts, sigma, a, b);
+    match path.as_slice() {
+        [from, to] => checker.line_free(from, to, &scope),
+        _ => checker.path_free(&path, &scope),
+    }
 }
 
 /// Random shortcuts inside one contact's run: two points of it joined straight when that is
