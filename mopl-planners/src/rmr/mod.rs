@@ -8,7 +8,6 @@
 //! paper with C_p the Euclidean length and C_t constant).
 
 pub mod contact;
-pub mod nearest;
 pub mod query;
 pub mod roadmap;
 

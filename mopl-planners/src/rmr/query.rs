@@ -13,7 +13,6 @@ use mopl_core::{Config, CoordGoal, PrimitiveKind, Problem, Rng, Segment, Traject
 use rand::RngExt;
 
 use super::contact::{ContactState, RigidContacts};
-use super::nearest::NearestTarget;
 use super::roadmap::{Roadmap, Stream, Transition, nearest, prm_star_k, stream};
 use crate::extend::Checker;
 
@@ -236,10 +235,11 @@ impl Graph<'_> {
     }
 
     /// A lower bound of the cost from `v` to the goal (admissible and consistent): in the goal
-    /// contact nothing, or the way to the robot's goal; else the joint distance to the nearest
-    /// configuration where the object enters a goal placement, plus the fewest changes of
-    /// contact the roadmap's transitions allow from `v`'s contact to a goal placement (none
-    /// possible: infinite, and the search never goes there).
+    /// contact nothing, or the way to the robot's goal; else the cheapest way to one of its
+    /// contact's transitions, straight, plus that transition's bound over the transitions alone
+    /// (`transition_bounds`): every change of contact and the straight motions between them,
+    /// collisions ignored. Infinite where the transitions lead to no goal placement, so the
+    /// search never goes there.
     fn heuristic(&self, v: Vertex, h: &mut Heuristic) -> f64 {
         let q = self.q(v);
         let Some(c) = self.contact(v) else {
@@ -248,22 +248,13 @@ impl Graph<'_> {
         if self.goal_contacts[c as usize] {
             return self.goal.as_ref().map_or(0.0, |g| joint_distance(q, g));
         }
-        let changes = h.changes[c as usize];
-        if changes == u32::MAX {
-            return f64::INFINITY;
-        }
-        let d = match v {
+        match v {
+            Vertex::Side { t, s } => h.remaining[t as usize][s as usize],
             Vertex::Node { n, .. } => {
-                let goal = h.cached(n as usize, q);
-                goal.max(h.exit(&self.roadmap.transitions, c as usize, n as usize, q))
+                h.relaxed(&self.roadmap.transitions, c as usize, n as usize, q)
             }
-            // A transition is an exit of its contact.
-            Vertex::Side { t, .. } => h.cached(self.roadmap.len() + t as usize, q),
-            _ => h
-                .nearest(q)
-                .max(h.exit_distance(&self.roadmap.transitions, c as usize, q)),
-        };
-        d + f64::from(changes) * self.transition_cost
+            _ => h.relaxed_at(&self.roadmap.transitions, c as usize, q),
+        }
     }
 
     /// A* from the start to the cheapest terminal vertex, checking edges lazily: an edge is
@@ -370,79 +361,104 @@ struct Work {
     h: Heuristic,
 }
 
-/// Joint distances to the nearest goal-entering configuration, cached per roadmap node and
-/// per transition (after the nodes); the fewest changes of contact from each contact to a goal
-/// placement (`u32::MAX`: none); and per contact its exits — the transitions to contacts from
-/// which the goal can be reached — with each node's distance to the nearest, cached.
+/// The search's lower bounds: per transition side (`transition_bounds`), and per contact and
+/// node, cached as the search asks for them.
 struct Heuristic {
-    targets: NearestTarget,
-    cache: Vec<f64>,
-    changes: Vec<u32>,
-    exits: Vec<Vec<u32>>,
-    exit_cache: Vec<Vec<f64>>,
     nodes: usize,
+    /// Per transition and side: a lower bound of the cost from its configuration, in that
+    /// side's contact, to the goal.
+    remaining: Vec<[f64; 2]>,
+    /// Per contact, its transition sides.
+    sides: Vec<Vec<(u32, u8)>>,
+    relaxed_cache: Vec<Vec<f64>>,
 }
 
-/// Breadth-first over the contacts, joined where the roadmap has a transition between them:
-/// the fewest changes of contact from each to one in `goal`.
-fn contact_changes(roadmap: &Roadmap, goal: &[bool]) -> Vec<u32> {
-    let n = roadmap.contacts.len();
-    let mut next: Vec<Vec<u32>> = vec![Vec::new(); n];
-    for t in &roadmap.transitions {
-        let [a, b] = t.contacts;
-        next[a as usize].push(b);
-        next[b as usize].push(a);
-    }
-    for v in &mut next {
-        v.sort_unstable();
-        v.dedup();
-    }
-    let mut changes = vec![u32::MAX; n];
-    let mut queue = std::collections::VecDeque::new();
-    for c in (0..n).filter(|&c| goal[c]) {
-        changes[c] = 0;
-        queue.push_back(c);
-    }
-    while let Some(c) = queue.pop_front() {
-        for &d in &next[c] {
-            if changes[d as usize] == u32::MAX {
-                changes[d as usize] = changes[c] + 1;
-                queue.push_back(d as usize);
+/// Lower bounds of the cost to the goal from every transition side, over the graph of
+/// transitions alone with collisions ignored: within a contact any two of its transitions are
+/// joined straight (their joint distance), and a change of contact costs `transition_cost`.
+/// Dijkstra from the sides in goal contacts (0).
+fn transition_bounds(
+    roadmap: &Roadmap,
+    goal: &[bool],
+    sides: &[Vec<(u32, u8)>],
+    transition_cost: f64,
+) -> Vec<[f64; 2]> {
+    let tr = &roadmap.transitions;
+    let mut r = vec![[f64::INFINITY; 2]; tr.len()];
+    let mut heap = BinaryHeap::new();
+    for (t, x) in tr.iter().enumerate() {
+        for s in 0..2 {
+            if goal[x.contacts[s] as usize] {
+                r[t][s] = 0.0;
+                heap.push(std::cmp::Reverse((ordered(0.0), t as u32, s as u8)));
             }
         }
     }
-    changes
+    while let Some(std::cmp::Reverse((v, t, s))) = heap.pop() {
+        let v = v.0;
+        if v > r[t as usize][s as usize] {
+            continue;
+        }
+        let relax = |r: &mut Vec<[f64; 2]>, heap: &mut BinaryHeap<_>, u: u32, us: u8, nv: f64| {
+            if nv < r[u as usize][us as usize] {
+                r[u as usize][us as usize] = nv;
+                heap.push(std::cmp::Reverse((ordered(nv), u, us)));
+            }
+        };
+        relax(&mut r, &mut heap, t, 1 - s, v + transition_cost);
+        let c = tr[t as usize].contacts[s as usize] as usize;
+        if goal[c] {
+            // Every side in a goal contact starts at 0 already.
+            continue;
+        }
+        for &(u, us) in &sides[c] {
+            let nv = v + joint_distance(&tr[t as usize].q, &tr[u as usize].q);
+            relax(&mut r, &mut heap, u, us, nv);
+        }
+    }
+    r
+}
+
+/// An f64 that orders totally, for the heap.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Ordered(f64);
+impl Eq for Ordered {}
+impl PartialOrd for Ordered {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for Ordered {
+    fn cmp(&self, o: &Self) -> Ordering {
+        self.0.total_cmp(&o.0)
+    }
+}
+fn ordered(v: f64) -> Ordered {
+    Ordered(v)
 }
 
 impl Heuristic {
-    fn nearest(&self, q: &[f64]) -> f64 {
-        self.targets.distance(q)
-    }
-
-    /// The distance from `q` to the nearest exit of contact `c`.
-    fn exit_distance(&self, transitions: &[Transition], c: usize, q: &[f64]) -> f64 {
-        self.exits[c]
+    /// The relaxed bound at `q` in contact `c`: the cheapest way to one of its transitions
+    /// plus that transition's bound.
+    fn relaxed_at(&self, transitions: &[Transition], c: usize, q: &[f64]) -> f64 {
+        self.sides[c]
             .iter()
-            .map(|&t| joint_distance(q, &transitions[t as usize].q))
+            .map(|&(t, s)| {
+                joint_distance(q, &transitions[t as usize].q)
+                    + self.remaining[t as usize][s as usize]
+            })
             .fold(f64::INFINITY, f64::min)
     }
 
-    /// [`Heuristic::exit_distance`] of node `n` (at `q`) in contact `c`, cached.
-    fn exit(&mut self, transitions: &[Transition], c: usize, n: usize, q: &[f64]) -> f64 {
-        if self.exit_cache[c].is_empty() {
-            self.exit_cache[c] = vec![f64::NAN; self.nodes];
+    /// [`Heuristic::relaxed_at`] of node `n` in contact `c`, cached.
+    fn relaxed(&mut self, transitions: &[Transition], c: usize, n: usize, q: &[f64]) -> f64 {
+        if self.relaxed_cache[c].is_empty() {
+            self.relaxed_cache[c] = vec![f64::NAN; self.nodes];
         }
-        if self.exit_cache[c][n].is_nan() {
-            self.exit_cache[c][n] = self.exit_distance(transitions, c, q);
+        if self.relaxed_cache[c][n].is_nan() {
+            self.relaxed_cache[c][n] = self.relaxed_at(transitions, c, q);
         }
-        self.exit_cache[c][n]
-    }
-
-    fn cached(&mut self, k: usize, q: &[f64]) -> f64 {
-        if self.cache[k].is_nan() {
-            self.cache[k] = self.nearest(q);
-        }
-        self.cache[k]
+        self.relaxed_cache[c][n]
     }
 }
 
@@ -556,35 +572,28 @@ fn search_and_build(
         invalid: HashSet::new(),
         free: HashSet::new(),
     };
-    let targets: Vec<Vec<f64>> = roadmap
-        .transitions
-        .iter()
-        .filter(|t| t.contacts.iter().any(|&c| graph.goal_contacts[c as usize]))
-        .map(|t| t.q.clone())
-        .collect();
-    let changes = contact_changes(roadmap, &graph.goal_contacts);
-    let mut exits: Vec<Vec<u32>> = vec![Vec::new(); roadmap.contacts.len()];
+    let mut sides: Vec<Vec<(u32, u8)>> = vec![Vec::new(); roadmap.contacts.len()];
     for (t, tr) in roadmap.transitions.iter().enumerate() {
-        let [a, b] = tr.contacts;
-        if changes[b as usize] != u32::MAX {
-            exits[a as usize].push(t as u32);
-        }
-        if changes[a as usize] != u32::MAX {
-            exits[b as usize].push(t as u32);
+        for s in 0..2 {
+            sides[tr.contacts[s] as usize].push((t as u32, s as u8));
         }
     }
+    let remaining = transition_bounds(
+        roadmap,
+        &graph.goal_contacts,
+        &sides,
+        params.transition_cost,
+    );
     let mut work = Work {
         dist: Vec::new(),
         parent: Vec::new(),
         seen: Vec::new(),
         stamp: 0,
         h: Heuristic {
-            targets: NearestTarget::new(targets, problem.robot.dof()),
-            cache: vec![f64::NAN; roadmap.len() + roadmap.transitions.len()],
-            exits,
-            exit_cache: vec![Vec::new(); roadmap.contacts.len()],
             nodes: roadmap.len(),
-            changes,
+            remaining,
+            sides,
+            relaxed_cache: vec![Vec::new(); roadmap.contacts.len()],
         },
     };
     let mut out = QueryOutcome::default();
