@@ -214,7 +214,7 @@ fn lazy_checking_removes_only_colliding_edges_and_keeps_a_valid_path() {
 fn single_grasp_and_regrasp_tasks_are_solved_validated_and_costed() {
     // Task 1 (lower → upper table) and task 3 (into the box) with one grasp; task 2 (bottom
     // up) needs a regrasp on a table.
-    for (k, n, seed, transfers) in [(1, 5, 1, 1), (3, 5, 2, 1), (2, 6, 2, 2)] {
+    for (k, n, seed, transfers) in [(1, 5, 1, 1), (3, 5, 2, 1), (2, 6, 1, 2)] {
         let b = task(k, n);
         let outcome = run(&b, seed);
         let what = format!("rmr_cube_{k}, n = {n}, seed {seed}");

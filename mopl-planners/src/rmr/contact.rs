@@ -238,24 +238,12 @@ impl RigidContacts {
         }
     }
 
-    /// A placement uniform over the supports' areas, its face and yaw uniform, clear of the
-    /// obstacles.
+    /// A placement on a support chosen uniformly (not by area: a goal region as small as the
+    /// box's would otherwise get few placements, and fewer still of each face), uniform on it,
+    /// its face and yaw uniform, clear of the obstacles.
     pub fn sample_placement(&self, problem: &Problem, rng: &mut Rng) -> Option<ContactState> {
-        let area = |s: usize| {
-            let s = &problem.supports[s];
-            ((s.x.1 - s.x.0) * (s.y.1 - s.y.0)).max(1e-12)
-        };
-        let total: f64 = self.supports.iter().map(|&s| area(s)).sum();
         for _ in 0..TRIES {
-            let mut pick = rng.random_range(0.0..total);
-            let support = *self
-                .supports
-                .iter()
-                .find(|&&s| {
-                    pick -= area(s);
-                    pick < 0.0
-                })
-                .unwrap_or(&self.supports[self.supports.len() - 1]);
+            let support = self.supports[rng.random_range(0..self.supports.len())];
             let s = &problem.supports[support];
             let within = |rng: &mut Rng, (lo, hi): (f64, f64)| {
                 if hi > lo {
