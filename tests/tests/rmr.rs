@@ -8,7 +8,7 @@ use mopl_core::cost::check_cost;
 use mopl_core::validate::{ValidationOptions, ViolationKind, validate_motion};
 use mopl_core::{Iso3, PrimitiveKind, Rng, Segment, Vec3};
 use mopl_planners::rmr::contact::HOLD_TOLERANCE;
-use mopl_planners::rmr::{ContactState, RmrStar, RmrStarParams, Roadmap, Sizes};
+use mopl_planners::rmr::{ContactState, RmrStar, RmrStarParams, Sizes};
 use mopl_scenarios::Built;
 use mopl_tests::{build_str, run, solved};
 use rand::SeedableRng;
@@ -115,12 +115,12 @@ fn transitions_hold_the_object_where_the_placement_puts_it() {
         );
         assert!(p.robot.within_limits(&q, 0.0));
         assert!(contacts.valid(p, &b, &q, &mut links), "not valid holding");
-        let allowed = contacts.allowed(p, &b);
+        let allowed = contacts.allowed(&b);
         let c = contacts.config(p, &a, &q);
         p.robot.link_poses(&q, &mut links);
         let scope = CheckScope {
             moving_objects: None,
-            allowed: &allowed,
+            allowed,
             only_object: None,
         };
         assert!(
@@ -253,7 +253,6 @@ fn the_same_seed_gives_the_same_roadmap_and_plan_with_one_and_two_threads() {
     // And the sizes are the paper's: N_c = 10n, N_i = 100n.
     assert_eq!(one.0.sizes, Sizes::sweep(4));
     assert!(one.0.len() == 400 && one.0.contacts.len() <= 40);
-    let _: &Roadmap = &one.0;
 }
 
 #[test]

@@ -116,6 +116,10 @@ pub struct RigidContacts {
     supports: Vec<usize>,
     /// The tool links' poses in the tool frame: they move with the tool.
     tool_links: Vec<(usize, Iso3)>,
+    /// The tool links' indices alone, and the pairs a held object may touch (tool links and
+    /// object), computed once: transition sampling asks for them at every attempt.
+    tool_link_ids: Vec<usize>,
+    held_allowed: Vec<(BodyId, BodyId)>,
 }
 
 /// Tries of a rejection sampler before it gives up.
@@ -202,7 +206,7 @@ impl RigidContacts {
         let mut links = vec![Iso3::identity(); problem.robot.links().len()];
         problem.robot.link_poses(&q0, &mut links);
         let tool_inv = problem.robot.tool_pose(&q0).inverse();
-        let tool_links = problem
+        let tool_links: Vec<(usize, Iso3)> = problem
             .robot
             .tool_links()
             .iter()
@@ -214,7 +218,9 @@ impl RigidContacts {
             resting,
             families,
             supports,
+            tool_link_ids: tool_links.iter().map(|(l, _)| *l).collect(),
             tool_links,
+            held_allowed: CollisionWorld::allowed_pairs(&*problem.robot, &Contact::Hold { object }),
         })
     }
 
@@ -324,8 +330,11 @@ impl RigidContacts {
     }
 
     /// Pairs allowed to touch in `sigma`: the tool and the object it holds.
-    pub fn allowed(&self, problem: &Problem, sigma: &ContactState) -> Vec<(BodyId, BodyId)> {
-        CollisionWorld::allowed_pairs(&*problem.robot, &self.contact(sigma))
+    pub fn allowed(&self, sigma: &ContactState) -> &[(BodyId, BodyId)] {
+        match sigma {
+            ContactState::Placed { .. } => &[],
+            ContactState::Held { .. } => &self.held_allowed,
+        }
     }
 
     /// Is `q` valid in `sigma`: robot and object free of everything?
@@ -338,10 +347,10 @@ impl RigidContacts {
     ) -> bool {
         let c = self.config(problem, sigma, q);
         problem.robot.link_poses(q, links);
-        let allowed = self.allowed(problem, sigma);
+        let allowed = self.allowed(sigma);
         let scope = CheckScope {
             moving_objects: None,
-            allowed: &allowed,
+            allowed,
             only_object: None,
         };
         problem.world.is_free(links, &c.objects, scope)
@@ -431,16 +440,9 @@ impl RigidContacts {
         }
         let mut objects = problem.start.objects.clone();
         objects[self.object] = *place;
-        let which: Vec<usize> = self.tool_links.iter().map(|(l, _)| *l).collect();
-        let allowed = CollisionWorld::allowed_pairs(
-            &*problem.robot,
-            &Contact::Hold {
-                object: self.object,
-            },
-        );
         problem
             .world
-            .links_contact(&which, links, &objects, &allowed)
+            .links_contact(&self.tool_link_ids, links, &objects, &self.held_allowed)
             .is_none()
     }
 }

@@ -386,25 +386,36 @@ fn transition_bounds(
     let tr = &roadmap.transitions;
     let mut r = vec![[f64::INFINITY; 2]; tr.len()];
     let mut heap = BinaryHeap::new();
+    // The search's heap entries, each side its own parent: only `cost` and `v` matter here.
+    let relax = |r: &mut [[f64; 2]], heap: &mut BinaryHeap<Entry>, t: u32, s: u8, cost: f64| {
+        if cost < r[t as usize][s as usize] {
+            r[t as usize][s as usize] = cost;
+            let v = Vertex::Side { t, s };
+            heap.push(Entry {
+                cost,
+                g: cost,
+                v,
+                parent: v,
+            });
+        }
+    };
     for (t, x) in tr.iter().enumerate() {
         for s in 0..2 {
             if goal[x.contacts[s] as usize] {
-                r[t][s] = 0.0;
-                heap.push(std::cmp::Reverse((ordered(0.0), t as u32, s as u8)));
+                relax(&mut r, &mut heap, t as u32, s as u8, 0.0);
             }
         }
     }
-    while let Some(std::cmp::Reverse((v, t, s))) = heap.pop() {
-        let v = v.0;
+    while let Some(Entry {
+        cost: v, v: side, ..
+    }) = heap.pop()
+    {
+        let Vertex::Side { t, s } = side else {
+            unreachable!("only transition sides are pushed")
+        };
         if v > r[t as usize][s as usize] {
             continue;
         }
-        let relax = |r: &mut Vec<[f64; 2]>, heap: &mut BinaryHeap<_>, u: u32, us: u8, nv: f64| {
-            if nv < r[u as usize][us as usize] {
-                r[u as usize][us as usize] = nv;
-                heap.push(std::cmp::Reverse((ordered(nv), u, us)));
-            }
-        };
         relax(&mut r, &mut heap, t, 1 - s, v + transition_cost);
         let c = tr[t as usize].contacts[s as usize] as usize;
         if goal[c] {
@@ -417,24 +428,6 @@ fn transition_bounds(
         }
     }
     r
-}
-
-/// An f64 that orders totally, for the heap.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Ordered(f64);
-impl Eq for Ordered {}
-impl PartialOrd for Ordered {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        Some(self.cmp(o))
-    }
-}
-impl Ord for Ordered {
-    fn cmp(&self, o: &Self) -> Ordering {
-        self.0.total_cmp(&o.0)
-    }
-}
-fn ordered(v: f64) -> Ordered {
-    Ordered(v)
 }
 
 impl Heuristic {

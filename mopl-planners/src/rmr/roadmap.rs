@@ -297,12 +297,12 @@ fn validity(
     sigma: &ContactState,
     nodes: &[Vec<f64>],
 ) -> Vec<u64> {
-    let allowed = contacts.allowed(problem, sigma);
+    let allowed = contacts.allowed(sigma);
     let links = || vec![Iso3::identity(); problem.robot.links().len()];
     let ok: Vec<bool> = nodes
         .par_iter()
         .map_init(links, |buf, q| {
-            contacts.object_free(problem, sigma, q, &allowed, buf)
+            contacts.object_free(problem, sigma, q, allowed, buf)
         })
         .collect();
     pack(&ok)
