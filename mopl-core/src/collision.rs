@@ -328,9 +328,10 @@ pub struct CheckScope<'a> {
     pub moving_objects: Option<&'a [usize]>,
     /// Pairs that are allowed to touch (for example the hand and a pushed object).
     pub allowed: &'a [(BodyId, BodyId)],
-    /// Test only this object's pairs — with the links, the obstacles and the other objects —
-    /// for a robot known to be free of everything else (RMR*'s shared roadmap is checked once
-    /// without the object). `moving_objects` is then not consulted.
+    /// Test only this object's pairs — with the links and, when `moving_objects` counts it as
+    /// moving, with the obstacles and the other objects — for a robot known to be free of
+    /// everything else (RMR*'s shared roadmap is checked once without the object). An object
+    /// at rest is not tested against what it rests on.
     pub only_object: Option<usize>,
 }
 
@@ -668,6 +669,9 @@ impl CollisionWorld {
             for l in 0..self.links.len().min(link_poses.len()) {
                 visit!(&placed_link(l), &me);
             }
+            if scope.moving_objects.is_some_and(|m| !m.contains(&i)) {
+                return;
+            }
             for o in 0..self.obstacles.len() {
                 visit!(&me, &placed_obstacle(o));
             }
@@ -932,5 +936,39 @@ mod tests {
         let ba = world.distance(&[robot.tool_pose(&q)], &can, can_id, BodyId::Link(0));
         assert!((ba - 0.2).abs() < 1e-9);
         assert_eq!(world.counts(), (0, 0));
+    }
+
+    #[test]
+    fn only_object_tests_its_pairs_and_a_resting_object_not_against_its_support() {
+        let robot = Ball3::new();
+        let table = Shape::Cuboid {
+            half_extents: [1.0, 1.0, 0.1],
+        };
+        let cube = Shape::Cuboid {
+            half_extents: [0.05, 0.05, 0.05],
+        };
+        let world = CollisionWorld::new(
+            &robot,
+            &[("table".into(), Iso3::identity(), table)],
+            &[("cube".into(), cube)],
+        )
+        .unwrap();
+        // The cube sinks 1 cm into the table; the ball is clear of the cube but in the table.
+        let objects = [ObjectPose::new(0.0, 0.0, 0.14, 0.0)];
+        let in_table = [robot.tool_pose(&[0.5, 0.0, 0.0])];
+        let scope = |moving: &'static [usize]| CheckScope {
+            moving_objects: Some(moving),
+            allowed: &[],
+            only_object: Some(0),
+        };
+        // The robot's own pairs are left out, and a cube at rest is not tested against its
+        // support; a moving one is.
+        assert!(world.is_free(&in_table, &objects, scope(&[])));
+        assert!(world.clearance(&in_table, &objects, scope(&[]), 10.0) > 0.3);
+        assert!(!world.is_free(&in_table, &objects, scope(&[0])));
+        // The ball against the cube counts either way.
+        let at_cube = [robot.tool_pose(&[0.0, 0.0, 0.25])];
+        assert!(!world.is_free(&at_cube, &objects, scope(&[])));
+        assert!(!world.is_free(&at_cube, &objects, CheckScope::ALL));
     }
 }

@@ -22,6 +22,7 @@ pub struct Checker<'a> {
 pub struct Scope {
     allowed: Vec<(BodyId, BodyId)>,
     moving: Vec<usize>,
+    only_object: Option<usize>,
 }
 
 /// Most discrete probes of a line before its continuous check (a power of two).
@@ -49,6 +50,17 @@ impl<'a> Checker<'a> {
         Scope {
             allowed: CollisionWorld::allowed_pairs(&*self.problem.robot, contact),
             moving: contact.object().into_iter().collect(),
+            only_object: None,
+        }
+    }
+
+    /// The scope of a contact for a motion whose robot is known free of obstacles and of
+    /// itself: only `object`'s pairs are tested (RMR*'s shared roadmap edges, checked once
+    /// without the object).
+    pub fn object_scope(&self, contact: &Contact, object: usize) -> Scope {
+        Scope {
+            only_object: Some(object),
+            ..self.scope(contact)
         }
     }
 
@@ -56,7 +68,7 @@ impl<'a> Checker<'a> {
         CheckScope {
             moving_objects: Some(&scope.moving),
             allowed: &scope.allowed,
-            only_object: None,
+            only_object: scope.only_object,
         }
     }
 
@@ -96,7 +108,10 @@ impl<'a> Checker<'a> {
                 p.distance(q) + self.object_reach[i] * p.turn_to(q)
             })
             .fold(0.0, f64::max);
-        let self_pairs = !self.problem.robot.self_collision_pairs().is_empty();
+        // Two links of the robot approach each other at up to twice its displacement; without
+        // self-collision pairs to test, no two links are.
+        let self_pairs =
+            scope.only_object.is_none() && !self.problem.robot.self_collision_pairs().is_empty();
         (robot + objects).max(if self_pairs { 2.0 * robot } else { 0.0 })
     }
 

@@ -18,6 +18,6 @@ pub mod tree;
 
 pub use metric::{SummedMetric, SummedMetricParams};
 pub use mopl::{Mopl, MoplParams, NnKind};
-pub use rmr::{RmrStar, RmrStarParams};
+pub use rmr::{Ptr, PtrParams, RmrStar, RmrStarParams};
 
 pub use sampler::{MoplSampler, MoplSamplerParams};

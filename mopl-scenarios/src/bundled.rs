@@ -27,6 +27,7 @@ const BUNDLED: &[(&str, &str)] = &[
     ("rmr_cube_5", include_str!("../scenarios/rmr_cube_5.ron")),
     ("rmr_cube_6", include_str!("../scenarios/rmr_cube_6.ron")),
     ("rmr_cube_7", include_str!("../scenarios/rmr_cube_7.ron")),
+    ("ptr_cube_2", include_str!("../scenarios/ptr_cube_2.ron")),
 ];
 
 /// The names of the bundled scenarios.

@@ -4,7 +4,8 @@
 use std::sync::Arc;
 
 use mopl_planners::{
-    Mopl, MoplParams, MoplSampler, MoplSamplerParams, RmrStar, RmrStarParams, SummedMetric,
+    Mopl, MoplParams, MoplSampler, MoplSamplerParams, Ptr, PtrParams, RmrStar, RmrStarParams,
+    SummedMetric,
 };
 use mopl_primitives::{
     Pickup, PickupParams, Push, PushParams, TransferRigid, TransferRigidParams, Transit,
@@ -69,9 +70,25 @@ pub(crate) fn register(r: &mut Registry) -> Result<(), RegistryError> {
         let p: MoplParams = params.parse()?;
         Ok(Box::new(Mopl::new(ctx.name.clone(), p)?))
     })?;
+    r.register_planner("ptr", |params, ctx| {
+        let p: PtrParams = params.parse()?;
+        Ok(Box::new(Ptr::new(ctx.name.clone(), p)?))
+    })?;
     r.register_planner("rmr_star", |params, ctx| {
         let p: RmrStarParams = params.parse()?;
-        Ok(Box::new(RmrStar::new(ctx.name.clone(), p)?))
+        let file = p.roadmap.clone();
+        let planner = RmrStar::new(ctx.name.clone(), p)?;
+        Ok(Box::new(match file {
+            None => planner,
+            Some(f) => {
+                let path = match &ctx.base_dir {
+                    Some(dir) => dir.join(&f),
+                    None => f.into(),
+                };
+                let roadmap = crate::roadmap_file::read_roadmap(&path)?;
+                planner.with_roadmap(Arc::new(roadmap))
+            }
+        }))
     })?;
     Ok(())
 }

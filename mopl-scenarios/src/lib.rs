@@ -20,6 +20,7 @@ pub mod bundled;
 pub mod error;
 pub mod generate;
 pub mod registry;
+pub mod roadmap_file;
 pub mod spec;
 
 mod build;

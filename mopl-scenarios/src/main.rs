@@ -65,6 +65,14 @@ enum ReportKind {
         #[arg(long, value_name = "CHART.svg")]
         svg: PathBuf,
     },
+    /// Section VI of the RMR* paper: success, cost and times against n, and Table II.
+    Rmr {
+        /// The directory scripts/rmr_sweep.sh writes (`n<N>/`, `rmr_raw/`, `ptr/`, `ptr_raw/`).
+        dir: PathBuf,
+        /// Where the charts go.
+        #[arg(long, value_name = "DIR")]
+        figures: PathBuf,
+    },
 }
 
 #[derive(Debug, Subcommand)]
@@ -86,6 +94,21 @@ enum Command {
         /// Draw the scenario and the plan, seen from above, into this SVG file.
         #[arg(long, value_name = "PICTURE.svg")]
         svg: Option<PathBuf>,
+        /// Query this RMR* roadmap (from `mopl roadmap`) instead of building one.
+        #[arg(long, value_name = "ROADMAP.json")]
+        roadmap: Option<PathBuf>,
+    },
+    /// Builds the RMR* roadmap of a scenario's scene and writes it to a file, for `plan` and
+    /// `bench` to query with `--roadmap` (any task in the same scene can use it).
+    Roadmap {
+        /// A bundled scenario's name or the path of a .ron file; its planner must be RMR*.
+        scenario: String,
+        /// Seed of the roadmap's random draws.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Where the roadmap goes (JSON).
+        #[arg(long, value_name = "ROADMAP.json")]
+        out: PathBuf,
     },
     /// Checks a plan file against a scenario with the independent validator.
     Validate {
@@ -131,6 +154,9 @@ enum Command {
         /// Write each run's plan to DIR/seed-N.json (N the seed).
         #[arg(long, value_name = "DIR")]
         plans: Option<PathBuf>,
+        /// Every run queries this RMR* roadmap (from `mopl roadmap`) instead of building one.
+        #[arg(long, value_name = "ROADMAP.json")]
+        roadmap: Option<PathBuf>,
     },
 }
 
@@ -144,16 +170,27 @@ fn main() -> ExitCode {
             limits,
             out,
             svg,
+            roadmap,
         } => cli::commands::plan(&cli::commands::PlanArgs {
             scenario,
             seed,
             limits: limits.limits(),
             out,
             svg,
+            roadmap,
         }),
+        Command::Roadmap {
+            scenario,
+            seed,
+            out,
+        } => cli::roadmap::build(&scenario, seed, &out),
         Command::Validate { scenario, plan } => cli::commands::validate(&scenario, &plan),
         Command::Report { report } => match report {
             ReportKind::Table1 { reports } => cli::benchmarks::table1(&reports).map(|md| {
+                print!("{md}");
+                ExitCode::SUCCESS
+            }),
+            ReportKind::Rmr { dir, figures } => cli::rmr_report::rmr(&dir, &figures).map(|md| {
                 print!("{md}");
                 ExitCode::SUCCESS
             }),
@@ -177,6 +214,7 @@ fn main() -> ExitCode {
             threads,
             json,
             plans,
+            roadmap,
         } => cli::bench::bench(&cli::bench::BenchArgs {
             scenario,
             runs,
@@ -185,6 +223,7 @@ fn main() -> ExitCode {
             threads: threads.map(|t| t as usize),
             json,
             plans,
+            roadmap,
         }),
     };
     match result {

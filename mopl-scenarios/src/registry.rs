@@ -362,7 +362,7 @@ mod tests {
         );
         assert_eq!(r.names(PluginKind::Sampler), ["mopl"]);
         assert_eq!(r.names(PluginKind::Metric), ["summed"]);
-        assert_eq!(r.names(PluginKind::Planner), ["mopl", "rmr_star"]);
+        assert_eq!(r.names(PluginKind::Planner), ["mopl", "ptr", "rmr_star"]);
         assert!(Registry::empty().names(PluginKind::Robot).is_empty());
     }
 

@@ -25,6 +25,7 @@ fn every_bundled_scenario_loads_and_builds() {
             "rmr_cube_5",
             "rmr_cube_6",
             "rmr_cube_7",
+            "ptr_cube_2",
         ]
     );
     for name in names {

@@ -186,3 +186,112 @@ fn generated_scenes_plan_and_reports_are_written() {
     assert!(stderr(&o).contains("1 to 8 objects"), "{}", stderr(&o));
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+/// Bundled cube task `k` at size step 6, written to `dir` (small roadmaps build in a moment; at
+/// this step seed 1 solves task 2, a regrasp).
+fn small_cube_task(dir: &std::path::Path, k: usize, edit: impl Fn(String) -> String) -> PathBuf {
+    let name = format!("rmr_cube_{k}");
+    let text = mopl_scenarios::bundled::get(&name).expect("bundled");
+    assert!(text.contains("n: 25,"));
+    let path = dir.join(format!("{name}.ron"));
+    std::fs::write(&path, edit(text.replace("n: 25,", "n: 6,"))).unwrap();
+    path
+}
+
+#[test]
+fn a_saved_roadmap_is_queried_as_if_built_and_serves_every_task_of_its_scene() {
+    let dir = temp_dir("roadmap");
+    let task1 = small_cube_task(&dir, 1, |t| t);
+    let task2 = small_cube_task(&dir, 2, |t| t);
+    let (t1, t2) = (task1.to_str().unwrap(), task2.to_str().unwrap());
+    let roadmap = dir.join("r.json");
+    let r = roadmap.to_str().unwrap();
+    let o = mopl(&["roadmap", t1, "--seed", "1", "--out", r]);
+    assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
+    assert!(stdout(&o).contains("600 nodes"), "{}", stdout(&o));
+    // Querying the file gives the plan a run with the same seed builds for itself.
+    let (loaded, built) = (dir.join("loaded.json"), dir.join("built.json"));
+    for (out, with) in [(&loaded, true), (&built, false)] {
+        let mut args = vec!["plan", t1, "--seed", "1", "--out", out.to_str().unwrap()];
+        if with {
+            args.extend(["--roadmap", r]);
+        }
+        let o = mopl(&args);
+        assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
+    }
+    assert_eq!(
+        std::fs::read(&loaded).unwrap(),
+        std::fs::read(&built).unwrap(),
+        "the loaded roadmap is the built one"
+    );
+    // Task 2 shares the scene: the same roadmap serves it, in `plan` and in `bench`.
+    let p2 = dir.join("p2.json");
+    let o = mopl(&["plan", t2, "--roadmap", r, "--out", p2.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
+    let o = mopl(&["validate", t2, p2.to_str().unwrap()]);
+    assert!(
+        stdout(&o).contains("as claimed"),
+        "{}{}",
+        stdout(&o),
+        stderr(&o)
+    );
+    let o = mopl(&["bench", t2, "--runs", "2", "--roadmap", r]);
+    assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
+    assert!(stdout(&o).contains("(2 of 2)"), "{}", stdout(&o));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn roadmap_files_that_do_not_fit_are_clear_errors() {
+    let dir = temp_dir("roadmap-errors");
+    let task1 = small_cube_task(&dir, 1, |t| t);
+    let t1 = task1.to_str().unwrap();
+    let roadmap = dir.join("r.json");
+    let r = roadmap.to_str().unwrap();
+    assert_eq!(mopl(&["roadmap", t1, "--out", r]).status.code(), Some(0));
+    let fails = |args: &[&str], says: &str| {
+        let o = mopl(args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(says), "{args:?}: {}", stderr(&o));
+        stderr(&o)
+    };
+    // Another scene: a coarser collision resolution.
+    let other = dir.join("other");
+    std::fs::create_dir_all(&other).unwrap();
+    let moved = small_cube_task(&other, 1, |t| {
+        t.replace("resolution: 0.0349066,", "resolution: 0.03,")
+    });
+    let err = fails(
+        &["plan", moved.to_str().unwrap(), "--roadmap", r],
+        "built for another scene",
+    );
+    assert!(err.starts_with(r), "names the roadmap file: {err}");
+    // A planner without roadmaps.
+    fails(
+        &["plan", "mobile_blocked", "--roadmap", r],
+        "roadmaps are RMR*'s",
+    );
+    fails(
+        &["roadmap", "mobile_blocked", "--out", r],
+        "roadmaps are RMR*'s",
+    );
+    // A missing file, a cut one, another JSON file.
+    let missing = dir.join("missing.json");
+    fails(
+        &["plan", t1, "--roadmap", missing.to_str().unwrap()],
+        "cannot read the roadmap",
+    );
+    let text = std::fs::read_to_string(&roadmap).unwrap();
+    let cut = dir.join("cut.json");
+    std::fs::write(&cut, &text[..text.len() / 2]).unwrap();
+    let c = cut.to_str().unwrap();
+    let err = fails(&["plan", t1, "--roadmap", c], "not a roadmap file");
+    assert!(names_position(&err, c), "{err}");
+    let plan = dir.join("plan.json");
+    std::fs::write(&plan, r#"{"format": "mopl-plan", "version": 1}"#).unwrap();
+    fails(
+        &["plan", t1, "--roadmap", plan.to_str().unwrap()],
+        "not `mopl-rmr-roadmap`",
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

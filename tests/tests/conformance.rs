@@ -27,6 +27,7 @@ const PLANNER_RUNS: &[(&str, &[u64])] = &[
     ("kuka_table", &[1, 2]),
     ("kuka_cabinet", &[5]),
     ("rmr_cube_1", &[1]),
+    ("ptr_cube_2", &[1]),
 ];
 
 /// Budget of each planner run.

@@ -289,3 +289,50 @@ fn what_rmr_star_cannot_take_is_a_clear_scenario_error() {
     let e = load(text.replace("transition_cost: 3.0", "transition_cost: 0.0"));
     assert!(e.contains("transition_cost must be > 0"), "{e}");
 }
+
+#[test]
+fn the_shared_roadmap_keeps_the_edges_free_without_the_object_and_only_those() {
+    let mut b = task(1, 2);
+    let roadmap = planner(2).build_roadmap(&b.problem, 5).expect("a roadmap");
+    // The scene without the cube, as the shared roadmap is checked: the cube rests on a
+    // support out of the robot's reach.
+    let away = vec![mopl_core::ObjectPose::new(1e3, 1e3, 1e3, 0.0)];
+    b.problem.supports.push(mopl_core::Support {
+        name: "away".into(),
+        x: (999.0, 1001.0),
+        y: (999.0, 1001.0),
+        z: 1e3,
+    });
+    let p = &b.problem;
+    let transit = |i: usize, j: usize| Segment {
+        primitive: "edge".into(),
+        kind: PrimitiveKind::Transit,
+        contact: mopl_core::Contact::Free,
+        waypoints: [i, j]
+            .iter()
+            .map(|&n| mopl_core::Config {
+                robot: roadmap.nodes[n].clone(),
+                objects: away.clone(),
+            })
+            .collect(),
+    };
+    let opts = ValidationOptions::default();
+    let k = mopl_planners::rmr::roadmap::prm_star_k(roadmap.len(), p.robot.dof());
+    let (mut kept, mut dropped) = (0, 0);
+    for i in (0..roadmap.len()).step_by(7) {
+        let near =
+            mopl_planners::rmr::roadmap::nearest(&roadmap.nodes, &roadmap.nodes[i], k, |j| j != i);
+        for j in near.into_iter().map(|j| j as usize) {
+            let result = validate_motion(p, &[transit(i, j)], &opts);
+            if roadmap.neighbours[i].contains(&(j as u32)) {
+                kept += 1;
+                result.unwrap_or_else(|v| panic!("kept edge {i}–{j}: {v}"));
+            } else if !roadmap.neighbours[j].contains(&(i as u32)) {
+                dropped += 1;
+                let v = result.expect_err("a dropped edge collides");
+                assert!(matches!(v.kind, ViolationKind::Collision { .. }), "{v}");
+            }
+        }
+    }
+    assert!(kept > 100 && dropped > 0, "kept {kept}, dropped {dropped}");
+}

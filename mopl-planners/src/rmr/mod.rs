@@ -7,16 +7,20 @@
 //! Cost: joint-space path length plus `transition_cost` per change of contact (eq. 1 of the
 //! paper with C_p the Euclidean length and C_t constant).
 
+mod bounds;
 pub mod contact;
+pub mod ptr;
 pub mod query;
 pub mod roadmap;
 
+use std::sync::Arc;
 use std::time::Instant;
 
 use mopl_core::{Outcome, OutcomeKind, PlanContext, PlanStats, Planner, Problem};
 use serde::Deserialize;
 
 pub use contact::{ContactState, GripperParams, RigidContacts};
+pub use ptr::{Ptr, PtrParams};
 pub use query::{QueryOutcome, QueryParams};
 pub use roadmap::{Roadmap, Sizes};
 
@@ -38,6 +42,9 @@ pub struct RmrStarParams {
     /// Names of the supports placements are sampled on (the paper: the goal regions); all of
     /// the problem's when empty.
     pub placements: Vec<String>,
+    /// A roadmap file (written by `mopl roadmap`, relative to the scenario file) to query
+    /// instead of building a roadmap per run. The scenario loader reads it.
+    pub roadmap: Option<String>,
 }
 
 impl Default for RmrStarParams {
@@ -49,15 +56,19 @@ impl Default for RmrStarParams {
             object: 0,
             gripper: GripperParams::default(),
             placements: Vec::new(),
+            roadmap: None,
         }
     }
 }
 
-/// The RMR* planner: each run builds a roadmap from its seed and queries it once.
+/// The RMR* planner: each run builds a roadmap from its seed (or copies the one it was given)
+/// and queries it once.
 #[derive(Debug, Clone)]
 pub struct RmrStar {
     name: String,
     params: RmrStarParams,
+    /// A roadmap built beforehand: every run queries a copy of it.
+    roadmap: Option<Arc<Roadmap>>,
 }
 
 impl RmrStar {
@@ -76,7 +87,23 @@ impl RmrStar {
         Ok(RmrStar {
             name: name.into(),
             params,
+            roadmap: None,
         })
+    }
+
+    /// The planner querying `roadmap` (built for the scene by [`RmrStar::build_roadmap`],
+    /// perhaps saved and loaded) instead of building one per run. [`Planner::check`] refuses
+    /// a problem in another scene.
+    pub fn with_roadmap(self, roadmap: Arc<Roadmap>) -> RmrStar {
+        RmrStar {
+            roadmap: Some(roadmap),
+            ..self
+        }
+    }
+
+    /// The roadmap it queries, when it was given one.
+    pub fn roadmap(&self) -> Option<&Roadmap> {
+        self.roadmap.as_deref()
     }
 
     /// Its settings.
@@ -86,27 +113,11 @@ impl RmrStar {
 
     /// The contact model of `problem`'s object.
     pub fn contacts(&self, problem: &Problem) -> Result<RigidContacts, String> {
-        let supports = self
-            .params
-            .placements
-            .iter()
-            .map(|name| {
-                problem
-                    .supports
-                    .iter()
-                    .position(|s| &s.name == name)
-                    .ok_or_else(|| {
-                        let known: Vec<&str> =
-                            problem.supports.iter().map(|s| s.name.as_str()).collect();
-                        format!("placements: no support `{name}` (the scenario has {known:?})")
-                    })
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        RigidContacts::new(
+        contact_model(
             problem,
+            &self.params.placements,
             self.params.object,
-            self.params.gripper.clone(),
-            supports,
+            &self.params.gripper,
         )
     }
 
@@ -156,30 +167,34 @@ impl Planner for RmrStar {
 
     fn check(&self, problem: &Problem) -> Result<(), String> {
         let contacts = self.contacts(problem)?;
-        if problem.robot.ik().is_none() {
-            return Err(
-                "RMR* samples transitions by inverse kinematics; the robot has none".into(),
-            );
-        }
-        if contacts.counts().1 == 0 {
+        check_task(problem, &contacts, &self.params.gripper)?;
+        let Some(r) = &self.roadmap else {
+            return Ok(());
+        };
+        let key = roadmap::scene_key(problem, &contacts);
+        if r.scene != key {
+            let at = r
+                .scene
+                .chars()
+                .zip(key.chars())
+                .take_while(|(a, b)| a == b)
+                .count();
+            let near = |s: &str| {
+                s.chars()
+                    .skip(at.saturating_sub(20))
+                    .take(60)
+                    .collect::<String>()
+            };
             return Err(format!(
-                "no face pair of `{}` fits between the gripper's fingers (opening {} m)",
-                problem.objects[contacts.object()].name,
-                self.params.gripper.opening
+                "the roadmap was built for another scene: it has `…{}…` where this scene has `…{}…`",
+                near(&r.scene),
+                near(&key)
             ));
         }
-        let start = problem.start.objects[contacts.object()];
-        if problem.support_of(&start).is_none() {
-            return Err("the object must start on a support".into());
+        if r.nodes.iter().any(|q| q.len() != problem.robot.dof()) {
+            return Err("the roadmap's configurations do not fit the robot".into());
         }
-        match &problem.goal.robot {
-            g if g.iter().all(|c| matches!(c, mopl_core::CoordGoal::Free))
-                || g.iter().all(mopl_core::CoordGoal::is_fixed) =>
-            {
-                Ok(())
-            }
-            _ => Err("RMR* needs a robot goal that is all free or all fixed".into()),
-        }
+        Ok(())
     }
 
     fn plan(&self, ctx: &PlanContext) -> Outcome {
@@ -195,7 +210,10 @@ impl Planner for RmrStar {
         let Ok(contacts) = self.contacts(problem) else {
             return failed(OutcomeKind::Exhausted, stats);
         };
-        let mut roadmap = Roadmap::build(problem, &contacts, Sizes::sweep(self.params.n), ctx.seed);
+        let mut roadmap = match &self.roadmap {
+            Some(r) => Roadmap::clone(r),
+            None => Roadmap::build(problem, &contacts, Sizes::sweep(self.params.n), ctx.seed),
+        };
         stats.roadmap_s = started.elapsed().as_secs_f64();
         let q0 = Instant::now();
         let result = query::query(
@@ -240,5 +258,63 @@ impl Planner for RmrStar {
             }
             None => failed(OutcomeKind::Exhausted, stats),
         }
+    }
+}
+
+/// The contact model of `problem`'s object `object` for a gripper, placements sampled on the
+/// supports named (all when none are).
+fn contact_model(
+    problem: &Problem,
+    placements: &[String],
+    object: usize,
+    gripper: &GripperParams,
+) -> Result<RigidContacts, String> {
+    let supports = placements
+        .iter()
+        .map(|name| {
+            problem
+                .supports
+                .iter()
+                .position(|s| &s.name == name)
+                .ok_or_else(|| {
+                    let known: Vec<&str> =
+                        problem.supports.iter().map(|s| s.name.as_str()).collect();
+                    format!("placements: no support `{name}` (the scenario has {known:?})")
+                })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    RigidContacts::new(problem, object, gripper.clone(), supports)
+}
+
+/// What RMR* and PTR demand of a task: inverse kinematics, an object the gripper can take,
+/// starting on a support, and a robot goal that is all free or all fixed.
+fn check_task(
+    problem: &Problem,
+    contacts: &RigidContacts,
+    gripper: &GripperParams,
+) -> Result<(), String> {
+    if problem.robot.ik().is_none() {
+        return Err(
+            "RMR* and PTR sample transitions by inverse kinematics; the robot has none".into(),
+        );
+    }
+    if contacts.counts().1 == 0 {
+        return Err(format!(
+            "no face pair of `{}` fits between the gripper's fingers (opening {} m)",
+            problem.objects[contacts.object()].name,
+            gripper.opening
+        ));
+    }
+    let start = problem.start.objects[contacts.object()];
+    if problem.support_of(&start).is_none() {
+        return Err("the object must start on a support".into());
+    }
+    match &problem.goal.robot {
+        g if g.iter().all(|c| matches!(c, mopl_core::CoordGoal::Free))
+            || g.iter().all(mopl_core::CoordGoal::is_fixed) =>
+        {
+            Ok(())
+        }
+        _ => Err("the robot goal must be all free or all fixed".into()),
     }
 }

@@ -1,8 +1,9 @@
 //! RMR*'s query phase: the start's docking roadmap (the shared PRM*'s nodes tested for the start
-//! placement, the start joined to its nearest ones, transitions to every sampled grasp), a
-//! Dijkstra search for the cheapest path into the goal region with lazy collision checking
-//! (edges are assumed free until the best path uses them; a colliding one is removed and the
-//! search repeated), and the path's simplification within each contact.
+//! placement, the start joined to its nearest ones, transitions to every sampled grasp), an A*
+//! search for the cheapest path into the goal region with lazy collision checking (an edge is
+//! checked when the search would settle the vertex it leads to, and a colliding one dropped;
+//! on the shared roadmap's edges, free without the object, only the object's pairs), and the
+//! path's simplification within each contact.
 
 use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashSet};
@@ -12,6 +13,7 @@ use mopl_core::space::joint_distance;
 use mopl_core::{Config, CoordGoal, PrimitiveKind, Problem, Rng, Segment, Trajectory};
 use rand::RngExt;
 
+use super::bounds::Bounds;
 use super::contact::{ContactState, RigidContacts};
 use super::roadmap::{Roadmap, Stream, Transition, nearest, prm_star_k, stream};
 use crate::extend::Checker;
@@ -237,10 +239,10 @@ impl Graph<'_> {
     /// A lower bound of the cost from `v` to the goal (admissible and consistent): in the goal
     /// contact nothing, or the way to the robot's goal; else the cheapest way to one of its
     /// contact's transitions, straight, plus that transition's bound over the transitions alone
-    /// (`transition_bounds`): every change of contact and the straight motions between them,
+    /// ([`Bounds`]): every change of contact and the straight motions between them,
     /// collisions ignored. Infinite where the transitions lead to no goal placement, so the
     /// search never goes there.
-    fn heuristic(&self, v: Vertex, h: &mut Heuristic) -> f64 {
+    fn heuristic(&self, v: Vertex, h: &mut Bounds) -> f64 {
         let q = self.q(v);
         let Some(c) = self.contact(v) else {
             return 0.0;
@@ -249,11 +251,9 @@ impl Graph<'_> {
             return self.goal.as_ref().map_or(0.0, |g| joint_distance(q, g));
         }
         match v {
-            Vertex::Side { t, s } => h.remaining[t as usize][s as usize],
-            Vertex::Node { n, .. } => {
-                h.relaxed(&self.roadmap.transitions, c as usize, n as usize, q)
-            }
-            _ => h.relaxed_at(&self.roadmap.transitions, c as usize, q),
+            Vertex::Side { t, s } => h.side(t, s),
+            Vertex::Node { n, .. } => h.node(c as usize, n as usize, q),
+            _ => h.at(c as usize, q),
         }
     }
 
@@ -358,101 +358,7 @@ struct Work {
     parent: Vec<Vertex>,
     seen: Vec<u32>,
     stamp: u32,
-    h: Heuristic,
-}
-
-/// The search's lower bounds: per transition side (`transition_bounds`), and per contact and
-/// node, cached as the search asks for them.
-struct Heuristic {
-    nodes: usize,
-    /// Per transition and side: a lower bound of the cost from its configuration, in that
-    /// side's contact, to the goal.
-    remaining: Vec<[f64; 2]>,
-    /// Per contact, its transition sides.
-    sides: Vec<Vec<(u32, u8)>>,
-    relaxed_cache: Vec<Vec<f64>>,
-}
-
-/// Lower bounds of the cost to the goal from every transition side, over the graph of
-/// transitions alone with collisions ignored: within a contact any two of its transitions are
-/// joined straight (their joint distance), and a change of contact costs `transition_cost`.
-/// Dijkstra from the sides in goal contacts (0).
-fn transition_bounds(
-    roadmap: &Roadmap,
-    goal: &[bool],
-    sides: &[Vec<(u32, u8)>],
-    transition_cost: f64,
-) -> Vec<[f64; 2]> {
-    let tr = &roadmap.transitions;
-    let mut r = vec![[f64::INFINITY; 2]; tr.len()];
-    let mut heap = BinaryHeap::new();
-    // The search's heap entries, each side its own parent: only `cost` and `v` matter here.
-    let relax = |r: &mut [[f64; 2]], heap: &mut BinaryHeap<Entry>, t: u32, s: u8, cost: f64| {
-        if cost < r[t as usize][s as usize] {
-            r[t as usize][s as usize] = cost;
-            let v = Vertex::Side { t, s };
-            heap.push(Entry {
-                cost,
-                g: cost,
-                v,
-                parent: v,
-            });
-        }
-    };
-    for (t, x) in tr.iter().enumerate() {
-        for s in 0..2 {
-            if goal[x.contacts[s] as usize] {
-                relax(&mut r, &mut heap, t as u32, s as u8, 0.0);
-            }
-        }
-    }
-    while let Some(Entry {
-        cost: v, v: side, ..
-    }) = heap.pop()
-    {
-        let Vertex::Side { t, s } = side else {
-            unreachable!("only transition sides are pushed")
-        };
-        if v > r[t as usize][s as usize] {
-            continue;
-        }
-        relax(&mut r, &mut heap, t, 1 - s, v + transition_cost);
-        let c = tr[t as usize].contacts[s as usize] as usize;
-        if goal[c] {
-            // Every side in a goal contact starts at 0 already.
-            continue;
-        }
-        for &(u, us) in &sides[c] {
-            let nv = v + joint_distance(&tr[t as usize].q, &tr[u as usize].q);
-            relax(&mut r, &mut heap, u, us, nv);
-        }
-    }
-    r
-}
-
-impl Heuristic {
-    /// The relaxed bound at `q` in contact `c`: the cheapest way to one of its transitions
-    /// plus that transition's bound.
-    fn relaxed_at(&self, transitions: &[Transition], c: usize, q: &[f64]) -> f64 {
-        self.sides[c]
-            .iter()
-            .map(|&(t, s)| {
-                joint_distance(q, &transitions[t as usize].q)
-                    + self.remaining[t as usize][s as usize]
-            })
-            .fold(f64::INFINITY, f64::min)
-    }
-
-    /// [`Heuristic::relaxed_at`] of node `n` in contact `c`, cached.
-    fn relaxed(&mut self, transitions: &[Transition], c: usize, n: usize, q: &[f64]) -> f64 {
-        if self.relaxed_cache[c].is_empty() {
-            self.relaxed_cache[c] = vec![f64::NAN; self.nodes];
-        }
-        if self.relaxed_cache[c][n].is_nan() {
-            self.relaxed_cache[c][n] = self.relaxed_at(transitions, c, q);
-        }
-        self.relaxed_cache[c][n]
-    }
+    h: Bounds,
 }
 
 /// Runs one query on `roadmap`, which it extends by the start's contact and transitions for the
@@ -565,16 +471,10 @@ fn search_and_build(
         invalid: HashSet::new(),
         free: HashSet::new(),
     };
-    let mut sides: Vec<Vec<(u32, u8)>> = vec![Vec::new(); roadmap.contacts.len()];
-    for (t, tr) in roadmap.transitions.iter().enumerate() {
-        for s in 0..2 {
-            sides[tr.contacts[s] as usize].push((t as u32, s as u8));
-        }
-    }
-    let remaining = transition_bounds(
-        roadmap,
+    let bounds = Bounds::new(
+        &roadmap.transitions,
         &graph.goal_contacts,
-        &sides,
+        roadmap.len(),
         params.transition_cost,
     );
     let mut work = Work {
@@ -582,12 +482,7 @@ fn search_and_build(
         parent: Vec::new(),
         seen: Vec::new(),
         stamp: 0,
-        h: Heuristic {
-            nodes: roadmap.len(),
-            remaining,
-            sides,
-            relaxed_cache: vec![Vec::new(); roadmap.contacts.len()],
-        },
+        h: bounds,
     };
     let mut out = QueryOutcome::default();
     let mut checker = Checker::new(problem);
@@ -605,7 +500,16 @@ fn search_and_build(
         } else {
             (a, b)
         };
-        let ok = edge_free(problem, contacts, &mut checker, sigma, (g.q(a), g.q(b)));
+        // Shared roadmap edges are free without the object: only its pairs are left to test.
+        let shared = matches!((a, b), (Vertex::Node { .. }, Vertex::Node { .. }));
+        let ok = edge_free(
+            problem,
+            contacts,
+            &mut checker,
+            sigma,
+            (g.q(a), g.q(b)),
+            shared,
+        );
         if !ok {
             removed.push(RemovedEdge {
                 contact: *sigma,
@@ -634,18 +538,29 @@ fn search_and_build(
             &mut rng,
         );
     }
-    let cost: f64 = runs
-        .iter()
+    let cost = runs_cost(&runs, params.transition_cost);
+    out.trajectory = Some(trajectory(
+        problem,
+        contacts,
+        &roadmap.contacts,
+        &runs,
+        &params.label,
+    ));
+    out.cost = Some(cost);
+    out
+}
+
+/// The cost of a path as runs in one contact each: their joint-space lengths plus the
+/// transition cost per change of contact.
+pub(crate) fn runs_cost(runs: &[(u32, Vec<Vec<f64>>)], transition_cost: f64) -> f64 {
+    runs.iter()
         .map(|(_, qs)| {
             qs.windows(2)
                 .map(|w| joint_distance(&w[0], &w[1]))
                 .sum::<f64>()
         })
         .sum::<f64>()
-        + params.transition_cost * runs.len().saturating_sub(1) as f64;
-    out.trajectory = Some(trajectory(problem, contacts, roadmap, &runs, &params.label));
-    out.cost = Some(cost);
-    out
+        + transition_cost * runs.len().saturating_sub(1) as f64
 }
 
 /// The contact the motion from `a` to `b` happens in; `None` for a change of contact.
@@ -722,14 +637,20 @@ fn motion(
 }
 
 /// Is the motion from `a` to `b` in contact `sigma` free (continuous check)?
-fn edge_free(
+pub(crate) fn edge_free(
     problem: &Problem,
     contacts: &RigidContacts,
     checker: &mut Checker,
     sigma: &ContactState,
     (a, b): (&[f64], &[f64]),
+    shared: bool,
 ) -> bool {
-    let scope = checker.scope(&contacts.contact(sigma));
+    let contact = contacts.contact(sigma);
+    let scope = if shared {
+        checker.object_scope(&contact, contacts.object())
+    } else {
+        checker.scope(&contact)
+    };
     let path = motion(problem, contacts, sigma, a, b);
     match path.as_slice() {
         [from, to] => checker.line_free(from, to, &scope),
@@ -739,7 +660,7 @@ fn edge_free(
 
 /// Random shortcuts inside one contact's run: two points of it joined straight when that is
 /// free; the run's ends (transitions, start, goal) stay.
-fn shortcut(
+pub(crate) fn shortcut(
     problem: &Problem,
     contacts: &RigidContacts,
     checker: &mut Checker,
@@ -754,7 +675,7 @@ fn shortcut(
         }
         let a = rng.random_range(0..qs.len() - 2);
         let b = rng.random_range(a + 2..qs.len());
-        if edge_free(problem, contacts, checker, sigma, (&qs[a], &qs[b])) {
+        if edge_free(problem, contacts, checker, sigma, (&qs[a], &qs[b]), false) {
             qs.drain(a + 1..b);
         }
     }
@@ -763,17 +684,17 @@ fn shortcut(
 /// The runs as a trajectory: a transit per run at rest, a transfer per run in the hand. A held
 /// object's first and last poses are the placements it leaves and reaches, exactly, so that
 /// consecutive segments meet.
-fn trajectory(
+pub(crate) fn trajectory(
     problem: &Problem,
     contacts: &RigidContacts,
-    roadmap: &Roadmap,
+    states: &[ContactState],
     runs: &[(u32, Vec<Vec<f64>>)],
     label: &str,
 ) -> Trajectory {
     let i = contacts.object();
     let mut segments: Vec<Segment> = Vec::new();
     for (k, (c, qs)) in runs.iter().enumerate() {
-        let sigma = &roadmap.contacts[*c as usize];
+        let sigma = &states[*c as usize];
         let mut waypoints = vec![contacts.config(problem, sigma, &qs[0])];
         for w in qs.windows(2) {
             waypoints.extend(
@@ -787,7 +708,7 @@ fn trajectory(
         }
         if !sigma.is_placed() {
             let placed = |r: Option<&(u32, Vec<Vec<f64>>)>| {
-                r.and_then(|(c, _)| match roadmap.contacts[*c as usize] {
+                r.and_then(|(c, _)| match states[*c as usize] {
                     ContactState::Placed { pose, .. } => Some(pose),
                     ContactState::Held { .. } => None,
                 })

@@ -1,8 +1,9 @@
 //! RMR*'s offline phase, `buildRoadmap(N_c, N_i, N_t)` with the paper's Section IV-B speed-ups:
 //! one PRM* of N_i nodes in the scene without the object, whose nodes are then tested per
 //! sampled contact for the object's pairs only, and N_t transition attempts per pair of
-//! contacts, each joined to both contacts' roadmaps. Edges are not checked here: queries check
-//! them lazily.
+//! contacts, each joined to both contacts' roadmaps. The shared PRM*'s edges are checked here
+//! once without the object; queries check the object's pairs on them, and the transitions'
+//! links, lazily.
 //!
 //! Determinism: every random draw comes from a ChaCha stream of its own — node i, contact i,
 //! the pair (a, b) — keyed by the seed, and results are gathered in index order, so the
@@ -10,12 +11,13 @@
 
 use mopl_core::collision::CheckScope;
 use mopl_core::space::joint_distance;
-use mopl_core::{Iso3, Problem, Rng};
+use mopl_core::{Config, Contact, Iso3, Problem, Rng};
 use rand::SeedableRng;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::contact::{ContactState, RigidContacts, uniform};
+use crate::extend::Checker;
 
 /// The random streams of the build, one per kind of draw.
 #[derive(Clone, Copy)]
@@ -71,13 +73,16 @@ pub struct Transition {
 /// The manipulation roadmap (V, E) of Algorithm `buildRoadmap`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Roadmap {
+    /// The scene it was built for ([`scene_key`]): a roadmap serves any task in that scene.
+    pub scene: String,
     /// The seed it was built from.
     pub seed: u64,
     /// Its sizes.
     pub sizes: Sizes,
     /// The shared PRM*'s nodes, free of obstacles and of self-collision without the object.
     pub nodes: Vec<Vec<f64>>,
-    /// The shared PRM*'s neighbours of every node (symmetric, ascending).
+    /// The shared PRM*'s neighbours of every node (symmetric, ascending), joined by motions
+    /// free without the object.
     pub neighbours: Vec<Vec<u32>>,
     /// The sampled contacts Σ_S.
     pub contacts: Vec<ContactState>,
@@ -85,6 +90,36 @@ pub struct Roadmap {
     pub valid: Vec<Vec<u64>>,
     /// Sampled transitions between pairs of contacts.
     pub transitions: Vec<Transition>,
+}
+
+/// What a roadmap depends on, as text: the robot, its limits and the collision resolution; the
+/// obstacles; the object, the gripper and the supports placements are sampled on; the other
+/// objects where they start. Two problems with the same key can share a roadmap (tasks in one
+/// scene differ in the object's start and goal only).
+pub fn scene_key(problem: &Problem, contacts: &RigidContacts) -> String {
+    use std::fmt::Write;
+    let robot = &problem.robot;
+    let mut key = format!("robot {} (", robot.name());
+    for l in robot.limits() {
+        let _ = write!(key, "[{}, {}]", l.min, l.max);
+    }
+    let _ = write!(key, "), resolution {}; obstacles", problem.resolution);
+    for (name, pose, shape) in problem.world.obstacles() {
+        let t = pose.translation.vector;
+        let r = pose.rotation.scaled_axis();
+        let _ = write!(
+            key,
+            " {name} at ({}, {}, {}) turned ({}, {}, {}) {shape:?};",
+            t.x, t.y, t.z, r.x, r.y, r.z
+        );
+    }
+    let i = contacts.object();
+    let _ = write!(key, " supports {:?};", problem.supports);
+    let _ = write!(key, " object {:?}; {:?}", problem.objects[i], contacts);
+    for (k, o) in problem.objects.iter().enumerate().filter(|(k, _)| *k != i) {
+        let _ = write!(key, "; {} at {:?}", o.name, problem.start.objects[k]);
+    }
+    key
 }
 
 /// k of k-nearest PRM* (Karaman and Frazzoli): e (1 + 1/d) ln n, which keeps the roadmap
@@ -173,6 +208,7 @@ impl Roadmap {
             n.sort_unstable();
             n.dedup();
         }
+        let neighbours = free_edges(problem, &nodes, &neighbours, &empty);
 
         let sampled: Vec<ContactState> = (0..sizes.contacts as u64)
             .into_par_iter()
@@ -187,6 +223,7 @@ impl Roadmap {
             .collect();
 
         let mut roadmap = Roadmap {
+            scene: scene_key(problem, contacts),
             seed,
             sizes,
             nodes,
@@ -284,6 +321,49 @@ impl Roadmap {
             .flatten()
             .collect()
     }
+}
+
+/// The edges of `neighbours` whose motion is free without the object (obstacles, other
+/// objects at `objects`, self-collision; a continuous check), so that queries test only the
+/// object's pairs on them. Each edge is checked once, from its lower node.
+fn free_edges(
+    problem: &Problem,
+    nodes: &[Vec<f64>],
+    neighbours: &[Vec<u32>],
+    objects: &[mopl_core::ObjectPose],
+) -> Vec<Vec<u32>> {
+    let config = |i: usize| Config {
+        robot: nodes[i].clone(),
+        objects: objects.to_vec(),
+    };
+    let upper: Vec<Vec<u32>> = (0..nodes.len())
+        .into_par_iter()
+        .map_init(
+            || Checker::new(problem),
+            |checker, i| {
+                let scope = checker.scope(&Contact::Free);
+                let a = config(i);
+                neighbours[i]
+                    .iter()
+                    .copied()
+                    .filter(|&j| {
+                        j as usize > i && checker.line_free(&a, &config(j as usize), &scope)
+                    })
+                    .collect()
+            },
+        )
+        .collect();
+    let mut out = vec![Vec::new(); nodes.len()];
+    for (i, js) in upper.iter().enumerate() {
+        for &j in js {
+            out[i].push(j);
+            out[j as usize].push(i as u32);
+        }
+    }
+    for n in &mut out {
+        n.sort_unstable();
+    }
+    out
 }
 
 /// Failed transition attempts after which a pair with none is given up.

@@ -31,6 +31,8 @@ pub struct BenchArgs {
     pub json: Option<PathBuf>,
     /// Directory for the plan files.
     pub plans: Option<PathBuf>,
+    /// An RMR* roadmap file every run queries.
+    pub roadmap: Option<PathBuf>,
 }
 
 /// The result of one seed.
@@ -53,7 +55,10 @@ impl RunResult {
 
 /// Runs the benchmark; exit 0 when it ran, whatever the runs' outcomes.
 pub fn bench(a: &BenchArgs) -> Result<ExitCode, Failure> {
-    let loaded = Loaded::new(&a.scenario)?;
+    let mut loaded = Loaded::new(&a.scenario)?;
+    if let Some(path) = &a.roadmap {
+        loaded = loaded.with_roadmap(path)?;
+    }
     let first = loaded.build()?;
     let budget = a.limits.budget(&first)?;
     let planner = first.planner.name().to_owned();
@@ -103,6 +108,14 @@ pub fn bench(a: &BenchArgs) -> Result<ExitCode, Failure> {
                 violation = validate(&built.problem, t, &opts)
                     .err()
                     .map(|v| v.to_string());
+                // A planner that claims a cost must claim the plan's.
+                if let (None, Some(tc), Some(claimed)) = (
+                    &violation,
+                    built.planner.transition_cost(),
+                    outcome.stats.cost,
+                ) {
+                    violation = mopl_core::cost::check_cost(t, tc, claimed).err();
+                }
             }
         }
         let r = RunResult {

@@ -139,13 +139,13 @@ const LABELS: [(&str, &str); 16] = [
 ];
 
 /// A bench report read back from its JSON file.
-struct Report {
+pub(super) struct Report {
     path: PathBuf,
     json: Value,
 }
 
 impl Report {
-    fn read(path: &Path) -> Result<Report, Failure> {
+    pub(super) fn read(path: &Path) -> Result<Report, Failure> {
         let text = std::fs::read_to_string(path)
             .map_err(|e| format!("{}: cannot read the report: {e}", path.display()))?;
         let json: Value = serde_json::from_str(&text)
@@ -156,7 +156,7 @@ impl Report {
         })
     }
 
-    fn number(&self, pointer: &str) -> Result<f64, Failure> {
+    pub(super) fn number(&self, pointer: &str) -> Result<f64, Failure> {
         self.json
             .pointer(pointer)
             .and_then(Value::as_f64)

@@ -7,8 +7,11 @@ use std::process::ExitCode;
 use std::time::Duration;
 
 use mopl_core::validate::{ValidationOptions, validate as check};
-use mopl_core::{Outcome, OutcomeKind, PlanContext, PlanStats, Termination};
-use mopl_scenarios::{Built, Registry, Scenario};
+use mopl_core::{Outcome, OutcomeKind, PlanContext, PlanStats, Planner, Termination};
+use mopl_planners::rmr::{RmrStar, RmrStarParams, Roadmap};
+use mopl_scenarios::roadmap_file::read_roadmap;
+use mopl_scenarios::{Built, Params, Registry, Scenario};
+use std::sync::Arc;
 
 use super::planfile::PlanFile;
 use super::svg;
@@ -33,6 +36,9 @@ pub struct Loaded {
     pub scenario: Scenario,
     /// The default registry.
     pub registry: Registry,
+    /// A roadmap read from a file, with the file's name: the scenario's RMR* planner queries
+    /// it instead of building its own.
+    roadmap: Option<(Arc<Roadmap>, PathBuf)>,
 }
 
 impl Loaded {
@@ -41,16 +47,52 @@ impl Loaded {
         let loaded = Loaded {
             scenario: mopl_scenarios::load(arg).map_err(|e| e.to_string())?,
             registry: Registry::with_defaults(),
+            roadmap: None,
         };
         loaded.build()?;
         Ok(loaded)
     }
 
+    /// The same scenario, its RMR* planner querying the roadmap in `path`; checks that the
+    /// roadmap was built for this scene.
+    pub fn with_roadmap(mut self, path: &Path) -> Result<Loaded, Failure> {
+        let roadmap = read_roadmap(path)?;
+        self.roadmap = Some((Arc::new(roadmap), path.to_path_buf()));
+        self.build()?;
+        Ok(self)
+    }
+
     /// A fresh problem, sampler, metric and planner: the collision counters start at 0.
     pub fn build(&self) -> Result<Built, Failure> {
-        self.scenario
+        let mut built = self
+            .scenario
             .build(&self.registry)
-            .map_err(|e| e.to_string())
+            .map_err(|e| e.to_string())?;
+        if let Some((roadmap, path)) = &self.roadmap {
+            let planner = self.rmr_star()?.with_roadmap(roadmap.clone());
+            planner
+                .check(&built.problem)
+                .map_err(|e| format!("{}: {e}", path.display()))?;
+            built.planner = Box::new(planner);
+        }
+        Ok(built)
+    }
+
+    /// The scenario's planner as RMR* (which alone has roadmaps to save and load).
+    pub fn rmr_star(&self) -> Result<RmrStar, Failure> {
+        let spec = self.scenario.spec();
+        if spec.planner.kind != "rmr_star" {
+            return Err(format!(
+                "{}: the planner is `{}`; roadmaps are RMR*'s (planner kind `rmr_star`)",
+                self.scenario.origin(),
+                spec.planner.kind
+            ));
+        }
+        let params: RmrStarParams = Params::new(spec.planner.params, 0)
+            .parse()
+            .map_err(|e| format!("{}: planner.params: {e}", self.scenario.origin()))?;
+        RmrStar::new(spec.planner.instance_name(), params)
+            .map_err(|e| format!("{}: planner: {e}", self.scenario.origin()))
     }
 
     /// The scenario's name, as plan files record it.
@@ -170,11 +212,16 @@ pub struct PlanArgs {
     pub out: Option<PathBuf>,
     /// Picture to write.
     pub svg: Option<PathBuf>,
+    /// An RMR* roadmap file to query.
+    pub roadmap: Option<PathBuf>,
 }
 
 /// `mopl plan`: exit 0 with a plan, 1 without.
 pub fn plan(a: &PlanArgs) -> Result<ExitCode, Failure> {
-    let loaded = Loaded::new(&a.scenario)?;
+    let mut loaded = Loaded::new(&a.scenario)?;
+    if let Some(path) = &a.roadmap {
+        loaded = loaded.with_roadmap(path)?;
+    }
     let built = loaded.build()?;
     let budget = a.limits.budget(&built)?;
     let outcome = run(&built, &budget, a.seed);

@@ -8,6 +8,8 @@ pub mod commands;
 pub mod footprint;
 pub mod planfile;
 pub mod report;
+pub mod rmr_report;
+pub mod roadmap;
 pub mod stats;
 pub mod svg;
 

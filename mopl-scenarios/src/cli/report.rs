@@ -64,7 +64,7 @@ pub const ROWS: &[Row] = &[
         ..row!("Query [s] (RMR*)", query_s, false)
     },
     Row {
-        label: "Cost (RMR*)",
+        label: "Cost (RMR*, PTR)",
         key: "cost",
         get: |s| s.cost.unwrap_or(0.0),
         count: false,
@@ -269,7 +269,7 @@ mod tests {
         };
         let t2 = table(&with, &[]);
         assert!(
-            t2.contains("Roadmap [s] (RMR*)") && t2.contains("Cost (RMR*)"),
+            t2.contains("Roadmap [s] (RMR*)") && t2.contains("Cost (RMR*, PTR)"),
             "{t2}"
         );
         assert!(!t2.contains("Query [s]"), "{t2}");

@@ -1,0 +1,457 @@
+//! PTR, the Probabilistic Tree of Roadmaps (K. Hauser, AAAI workshop 2010), the baseline of
+//! the RMR* paper's Table II, on RMR*'s contact model: a tree over contact states grown from
+//! the start, each node a contact entered at a transition configuration. Growing it samples an
+//! adjacent contact and a transition into it from a random node; the motion inside the node's
+//! contact to that transition is a planning query of its own, solved incrementally (a
+//! bidirectional RRT given a batch of iterations each time it is picked, abandoned after a
+//! limit), so effort is spread over many queries at once. The first path into the goal wins:
+//! PTR is feasible, not optimal. Post-processing: RMR*'s shortcuts within each contact.
+
+use std::time::Instant;
+
+use mopl_core::space::joint_distance;
+use mopl_core::{
+    CoordGoal, Iso3, Outcome, OutcomeKind, PlanContext, PlanStats, Planner, Problem, Rng,
+};
+use rand::{RngExt, SeedableRng};
+use serde::Deserialize;
+
+use super::contact::{ContactState, GripperParams, RigidContacts, uniform};
+use super::query::{edge_free, runs_cost, shortcut, trajectory};
+use crate::extend::Checker;
+
+/// Settings of [`Ptr`].
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PtrParams {
+    /// Cost of each change of contact, for the reported cost (RMR*'s C_t).
+    pub transition_cost: f64,
+    /// Random shortcut attempts per contact of the path, the post-processing (0: none).
+    pub shortcuts: usize,
+    /// The manipulated object (index into the scenario's objects).
+    pub object: usize,
+    /// The gripper's geometry.
+    pub gripper: GripperParams,
+    /// Names of the supports placements are sampled on; all of the problem's when empty.
+    pub placements: Vec<String>,
+    /// Longest step of the in-contact RRT (joint-space distance, rad).
+    pub step: f64,
+    /// RRT iterations a query gets each time it is picked.
+    pub batch: usize,
+    /// RRT iterations after which a query is abandoned.
+    pub limit: usize,
+    /// Probability that a new placement is sampled in the goal region.
+    pub goal_bias: f64,
+}
+
+impl Default for PtrParams {
+    fn default() -> Self {
+        PtrParams {
+            transition_cost: 3.0,
+            shortcuts: 100,
+            object: 0,
+            gripper: GripperParams::default(),
+            placements: Vec::new(),
+            step: 0.5,
+            batch: 20,
+            limit: 400,
+            goal_bias: 0.5,
+        }
+    }
+}
+
+/// The PTR planner.
+#[derive(Debug, Clone)]
+pub struct Ptr {
+    name: String,
+    params: PtrParams,
+}
+
+/// A contact reached: where it was entered, from which node, by which motion in the parent's
+/// contact (from the parent's entry to this one's).
+struct Node {
+    sigma: ContactState,
+    q: Vec<f64>,
+    parent: usize,
+    motion: Vec<Vec<f64>>,
+}
+
+/// A motion query in node `parent`'s contact, from its entry to the transition `q` into
+/// `sigma` (or to the robot's goal when `sigma` is `None`).
+struct Query {
+    parent: usize,
+    sigma: Option<ContactState>,
+    q: Vec<f64>,
+    rrt: Connect,
+    spent: usize,
+}
+
+/// RRT-Connect between two configurations: tree 0 grows from the start, tree 1 from the goal.
+struct Connect {
+    trees: [Vec<(Vec<f64>, usize)>; 2],
+}
+
+/// What an in-contact search needs.
+struct Mode<'a> {
+    problem: &'a Problem,
+    contacts: &'a RigidContacts,
+    sigma: ContactState,
+    step: f64,
+}
+
+impl Mode<'_> {
+    fn free(&self, checker: &mut Checker, a: &[f64], b: &[f64]) -> bool {
+        edge_free(
+            self.problem,
+            self.contacts,
+            checker,
+            &self.sigma,
+            (a, b),
+            false,
+        )
+    }
+
+    /// `from` moved towards `to` by at most one step.
+    fn steer(&self, from: &[f64], to: &[f64]) -> Vec<f64> {
+        let d = joint_distance(from, to);
+        if d <= self.step {
+            return to.to_vec();
+        }
+        let t = self.step / d;
+        from.iter().zip(to).map(|(a, b)| a + (b - a) * t).collect()
+    }
+}
+
+fn nearest(tree: &[(Vec<f64>, usize)], q: &[f64]) -> usize {
+    let mut best = (f64::INFINITY, 0);
+    for (i, (p, _)) in tree.iter().enumerate() {
+        let d = joint_distance(p, q);
+        if d < best.0 {
+            best = (d, i);
+        }
+    }
+    best.1
+}
+
+impl Connect {
+    fn new(from: Vec<f64>, to: Vec<f64>) -> Connect {
+        Connect {
+            trees: [vec![(from, usize::MAX)], vec![(to, usize::MAX)]],
+        }
+    }
+
+    /// Adds one step towards `q` to tree `t`; the new vertex's index when free.
+    fn extend(&mut self, t: usize, q: &[f64], mode: &Mode, checker: &mut Checker) -> Option<usize> {
+        let near = nearest(&self.trees[t], q);
+        let new = mode.steer(&self.trees[t][near].0, q);
+        if !mode.free(checker, &self.trees[t][near].0, &new) {
+            return None;
+        }
+        self.trees[t].push((new, near));
+        Some(self.trees[t].len() - 1)
+    }
+
+    /// `iterations` rounds of RRT-Connect; the path from start to goal once they meet.
+    fn run(
+        &mut self,
+        iterations: usize,
+        mode: &Mode,
+        checker: &mut Checker,
+        rng: &mut Rng,
+    ) -> Option<Vec<Vec<f64>>> {
+        if self.trees[0].len() == 1 && self.trees[1].len() == 1 {
+            let (a, b) = (self.trees[0][0].0.clone(), self.trees[1][0].0.clone());
+            if mode.free(checker, &a, &b) {
+                return Some(vec![a, b]);
+            }
+        }
+        for k in 0..iterations {
+            let (a, b) = if k % 2 == 0 { (0, 1) } else { (1, 0) };
+            let target = uniform(mode.problem, rng);
+            let Some(new) = self.extend(a, &target, mode, checker) else {
+                continue;
+            };
+            let goal = self.trees[a][new].0.clone();
+            // Connect the other tree to the new vertex, step by step while free.
+            while let Some(v) = self.extend(b, &goal, mode, checker) {
+                if self.trees[b][v].0 == goal {
+                    return Some(self.path(a, new, b, v));
+                }
+            }
+        }
+        None
+    }
+
+    /// The path through vertex `i` of tree `a` and vertex `j` of tree `b` (the same point).
+    fn path(&self, a: usize, i: usize, b: usize, j: usize) -> Vec<Vec<f64>> {
+        let walk = |t: usize, mut v: usize| {
+            let mut out = Vec::new();
+            while v != usize::MAX {
+                out.push(self.trees[t][v].0.clone());
+                v = self.trees[t][v].1;
+            }
+            out
+        };
+        let (mut from_start, from_goal) = if a == 0 {
+            (walk(a, i), walk(b, j))
+        } else {
+            (walk(b, j), walk(a, i))
+        };
+        from_start.reverse();
+        from_start.extend(from_goal.into_iter().skip(1));
+        from_start
+    }
+}
+
+impl Ptr {
+    /// A planner registered as `name`.
+    pub fn new(name: impl Into<String>, params: PtrParams) -> Result<Ptr, String> {
+        if !(params.transition_cost.is_finite() && params.transition_cost > 0.0) {
+            return Err(format!(
+                "transition_cost must be > 0, got {}",
+                params.transition_cost
+            ));
+        }
+        if !(params.step.is_finite() && params.step > 0.0) {
+            return Err(format!("step must be > 0, got {}", params.step));
+        }
+        if params.batch == 0 || params.limit < params.batch {
+            return Err(format!(
+                "batch must be at least 1 and limit at least batch, got {} and {}",
+                params.batch, params.limit
+            ));
+        }
+        if !(0.0..=1.0).contains(&params.goal_bias) {
+            return Err(format!(
+                "goal_bias must be in [0, 1], got {}",
+                params.goal_bias
+            ));
+        }
+        params.gripper.check()?;
+        Ok(Ptr {
+            name: name.into(),
+            params,
+        })
+    }
+
+    fn contacts(&self, problem: &Problem) -> Result<RigidContacts, String> {
+        super::contact_model(
+            problem,
+            &self.params.placements,
+            self.params.object,
+            &self.params.gripper,
+        )
+    }
+
+    /// A placement in the goal region, by rejection.
+    fn goal_placement(
+        &self,
+        problem: &Problem,
+        contacts: &RigidContacts,
+        rng: &mut Rng,
+    ) -> Option<ContactState> {
+        let goal = &problem.goal.objects[contacts.object()];
+        (0..100).find_map(|_| {
+            contacts.sample_placement(problem, rng).filter(|s| match s {
+                ContactState::Placed { pose, .. } => goal.accepts(pose, problem.goal.tolerance),
+                ContactState::Held { .. } => false,
+            })
+        })
+    }
+}
+
+impl Planner for Ptr {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn transition_cost(&self) -> Option<f64> {
+        Some(self.params.transition_cost)
+    }
+
+    fn check(&self, problem: &Problem) -> Result<(), String> {
+        super::check_task(problem, &self.contacts(problem)?, &self.params.gripper)
+    }
+
+    fn plan(&self, ctx: &PlanContext) -> Outcome {
+        let started = Instant::now();
+        let deadline = ctx.termination.time_limit.map(|t| started + t);
+        let problem = ctx.problem;
+        let mut stats = PlanStats::default();
+        let failed = |kind, mut stats: PlanStats| {
+            stats.total_s = started.elapsed().as_secs_f64();
+            Outcome {
+                kind,
+                trajectory: None,
+                stats,
+            }
+        };
+        let Ok(contacts) = self.contacts(problem) else {
+            return failed(OutcomeKind::Exhausted, stats);
+        };
+        let i = contacts.object();
+        let robot_goal: Option<Vec<f64>> = match &problem.goal.robot {
+            g if g.iter().all(CoordGoal::is_fixed) => {
+                Some(g.iter().map(|c| c.project(0.0)).collect())
+            }
+            _ => None,
+        };
+        let start = problem.start.objects[i];
+        let Some(support) = problem.support_of(&start) else {
+            return failed(OutcomeKind::Exhausted, stats);
+        };
+        let in_goal = |sigma: &ContactState| match sigma {
+            ContactState::Placed { pose, .. } => {
+                problem.goal.objects[i].accepts(pose, problem.goal.tolerance)
+            }
+            ContactState::Held { .. } => false,
+        };
+        let mut rng = Rng::seed_from_u64(ctx.seed);
+        let mut checker = Checker::new(problem);
+        let mut links = vec![Iso3::identity(); problem.robot.links().len()];
+        let mut nodes = vec![Node {
+            sigma: ContactState::Placed {
+                pose: start,
+                support,
+            },
+            q: problem.start.robot.clone(),
+            parent: usize::MAX,
+            motion: Vec::new(),
+        }];
+        let mut queries: Vec<Query> = Vec::new();
+        let mut finished: Option<(usize, Vec<Vec<f64>>)> = None;
+        if in_goal(&nodes[0].sigma) {
+            let q = nodes[0].q.clone();
+            match &robot_goal {
+                None => finished = Some((0, vec![q])),
+                Some(g) => queries.push(Query {
+                    parent: 0,
+                    sigma: None,
+                    rrt: Connect::new(q, g.clone()),
+                    q: g.clone(),
+                    spent: 0,
+                }),
+            }
+        }
+        let p = &self.params;
+        let max_iterations = ctx.termination.max_iterations.unwrap_or(u64::MAX);
+        while finished.is_none() {
+            if deadline.is_some_and(|d| Instant::now() >= d) {
+                return failed(OutcomeKind::TimedOut, stats);
+            }
+            if stats.iterations >= max_iterations {
+                return failed(OutcomeKind::IterationLimit, stats);
+            }
+            stats.iterations += 1;
+            if queries.is_empty() || rng.random_bool(0.5) {
+                // Grow the tree: a random node, an adjacent contact, a transition into it.
+                let from = rng.random_range(0..nodes.len());
+                let sigma = &nodes[from].sigma;
+                let next = if sigma.is_placed() {
+                    Some(contacts.sample_grasp(&mut rng))
+                } else if rng.random_bool(p.goal_bias) {
+                    self.goal_placement(problem, &contacts, &mut rng)
+                } else {
+                    contacts.sample_placement(problem, &mut rng)
+                };
+                let Some(next) = next else { continue };
+                let Some(q) =
+                    contacts.sample_transition(problem, sigma, &next, &mut rng, &mut links)
+                else {
+                    continue;
+                };
+                queries.push(Query {
+                    parent: from,
+                    sigma: Some(next),
+                    rrt: Connect::new(nodes[from].q.clone(), q.clone()),
+                    q,
+                    spent: 0,
+                });
+                continue;
+            }
+            // Work on a pending query.
+            let k = rng.random_range(0..queries.len());
+            let query = &mut queries[k];
+            let mode = Mode {
+                problem,
+                contacts: &contacts,
+                sigma: nodes[query.parent].sigma,
+                step: p.step,
+            };
+            let found = query.rrt.run(p.batch, &mode, &mut checker, &mut rng);
+            query.spent += p.batch;
+            stats.vertices += p.batch as u64;
+            let Some(motion) = found else {
+                if query.spent >= p.limit {
+                    queries.swap_remove(k);
+                }
+                continue;
+            };
+            let query = queries.swap_remove(k);
+            let Some(sigma) = query.sigma else {
+                finished = Some((query.parent, motion));
+                break;
+            };
+            nodes.push(Node {
+                sigma,
+                q: query.q.clone(),
+                parent: query.parent,
+                motion,
+            });
+            let reached = nodes.len() - 1;
+            if in_goal(&sigma) {
+                match &robot_goal {
+                    None => finished = Some((reached, vec![query.q])),
+                    Some(g) => queries.push(Query {
+                        parent: reached,
+                        sigma: None,
+                        rrt: Connect::new(query.q.clone(), g.clone()),
+                        q: g.clone(),
+                        spent: 0,
+                    }),
+                }
+            }
+        }
+        let (last, tail) = finished.expect("the loop ends with a path");
+        // The chain of nodes from the root to the last, as runs in one contact each.
+        let mut chain = vec![last];
+        while nodes[*chain.last().expect("non-empty")].parent != usize::MAX {
+            chain.push(nodes[*chain.last().expect("non-empty")].parent);
+        }
+        chain.reverse();
+        let states: Vec<ContactState> = chain.iter().map(|&n| nodes[n].sigma).collect();
+        let mut runs: Vec<(u32, Vec<Vec<f64>>)> = chain
+            .windows(2)
+            .enumerate()
+            .map(|(j, w)| (j as u32, nodes[w[1]].motion.clone()))
+            .collect();
+        runs.push(((chain.len() - 1) as u32, tail));
+        for (c, qs) in &mut runs {
+            shortcut(
+                problem,
+                &contacts,
+                &mut checker,
+                &states[*c as usize],
+                qs,
+                p.shortcuts,
+                &mut rng,
+            );
+        }
+        let t = trajectory(problem, &contacts, &states, &runs, &self.name);
+        stats.cost = Some(runs_cost(&runs, p.transition_cost));
+        stats.path_vertices = t.vertex_count() as u64;
+        let (transits, pushes, transfers) = t.primitive_counts();
+        (stats.transits, stats.pushes, stats.transfers) =
+            (transits as u64, pushes as u64, transfers as u64);
+        stats.path_length_m = t.tool_length(&*problem.robot, problem.resolution);
+        stats.edges = nodes.len() as u64;
+        let (q, f) = problem.world.counts();
+        (stats.collision_checks, stats.collision_checks_free) = (q, f);
+        stats.total_s = started.elapsed().as_secs_f64();
+        Outcome {
+            kind: OutcomeKind::Solved,
+            trajectory: Some(t),
+            stats,
+        }
+    }
+}

@@ -1,0 +1,287 @@
+//! `mopl report rmr`: the RMR* paper's Section VI from the `mopl bench --json` reports that
+//! `scripts/rmr_sweep.sh` writes — success rate, cost and its spread, roadmap and query times
+//! against the size step n for every cube task (the paper's Figs. 4, 5 and 7), and Table II
+//! (RMR* against PTR, with and without post-processing).
+//!
+//! The directory holds `n<N>/` per size step and `rmr_raw/`, `ptr/` and `ptr_raw/`, each with
+//! `rmr_cube_<k>.json` per task; missing ones are left out.
+
+use std::fmt::Write;
+use std::path::Path;
+
+use super::benchmarks::Report;
+use super::chart::{Axis, Chart, Series, render};
+use super::commands::Failure;
+
+const TASKS: usize = 7;
+const COLOURS: [&str; 8] = [
+    "#1f5fbf", "#c0392b", "#2e8b57", "#8e44ad", "#d35400", "#16a085", "#7f8c8d", "#333333",
+];
+/// Table II of the paper: mean cost per task for PTR, PTR post-processed, RMR*, RMR*
+/// post-processed (N_c = 250, N_i = 2500, N_t = 25; 30 runs).
+const PAPER: [(&str, [f64; TASKS]); 4] = [
+    ("PTR", [15.2, 64.3, 19.4, 78.1, 15.5, 53.8, 70.2]),
+    ("PTR post-p.", [14.6, 56.6, 17.4, 69.7, 14.9, 49.3, 63.6]),
+    ("RMR*", [9.8, 23.8, 12.1, 25.3, 10.6, 24.3, 25.8]),
+    ("RMR* post-p.", [8.6, 20.3, 10.6, 21.1, 9.1, 20.6, 21.5]),
+];
+
+/// One task's figures from one report.
+#[derive(Clone, Copy)]
+struct Cell {
+    runs: f64,
+    solved: f64,
+    cost: f64,
+    cost_std: f64,
+    roadmap_s: f64,
+    query_s: f64,
+    query_max_s: f64,
+}
+
+fn cell(path: &Path) -> Result<Option<Cell>, Failure> {
+    if !path.exists() {
+        return Ok(None);
+    }
+    let r = Report::read(path)?;
+    let solved = r.number("/solved")?;
+    let stat = |key: &str| r.number(&format!("/stats/{key}"));
+    Ok(Some(Cell {
+        runs: r.number("/runs")?,
+        solved,
+        cost: stat("cost/mean")?,
+        cost_std: stat("cost/std")?,
+        roadmap_s: stat("roadmap_s/mean")?,
+        query_s: stat("query_s/mean")?,
+        query_max_s: stat("query_s/max")?,
+    }))
+}
+
+/// The seven tasks' cells of one directory.
+fn row(dir: &Path) -> Result<Vec<Option<Cell>>, Failure> {
+    (1..=TASKS)
+        .map(|k| cell(&dir.join(format!("rmr_cube_{k}.json"))))
+        .collect()
+}
+
+fn table_head(s: &mut String, first: &str) {
+    let _ = write!(s, "| {first} |");
+    for k in 1..=TASKS {
+        let _ = write!(s, " {k} |");
+    }
+    let _ = write!(s, "\n|---|");
+    for _ in 0..TASKS {
+        s.push_str("---:|");
+    }
+    s.push('\n');
+}
+
+fn table_row(s: &mut String, label: &str, cells: &[Option<Cell>], f: impl Fn(&Cell) -> String) {
+    let _ = write!(s, "| {label} |");
+    for c in cells {
+        let _ = write!(s, " {} |", c.as_ref().map_or_else(|| "–".into(), &f));
+    }
+    s.push('\n');
+}
+
+/// Mean and standard error of the mean, as Table II prints them.
+fn mean_sem(c: &Cell) -> String {
+    if c.solved == 0.0 {
+        return "no plan".into();
+    }
+    format!("{:.1} [{:.2}]", c.cost, c.cost_std / c.solved.sqrt())
+}
+
+/// The Markdown section, with the charts written into `figures`.
+pub fn rmr(dir: &Path, figures: &Path) -> Result<String, Failure> {
+    let mut sweep: Vec<(f64, Vec<Option<Cell>>)> = Vec::new();
+    let entries = std::fs::read_dir(dir)
+        .map_err(|e| format!("{}: cannot read the directory: {e}", dir.display()))?;
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if let Some(n) = name.strip_prefix('n').and_then(|n| n.parse::<usize>().ok()) {
+            sweep.push((n as f64, row(&entry.path())?));
+        }
+    }
+    if sweep.is_empty() {
+        return Err(format!("{}: no n<N> directories of reports", dir.display()));
+    }
+    sweep.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut s = String::new();
+    let runs = sweep
+        .iter()
+        .flat_map(|(_, r)| r.iter().flatten().map(|c| c.runs))
+        .fold(0.0, f64::max);
+    let ns: Vec<String> = sweep.iter().map(|(n, _)| n.to_string()).collect();
+    let _ = writeln!(
+        s,
+        "Size steps n = {} (N_c = 10n contacts, N_i = 100n nodes, N_t = n transition attempts per pair), {runs} runs per task and step, each building its own roadmap; two runs at a time on the two cores.\n",
+        ns.join(", ")
+    );
+    s.push_str("**Success rate [%]** (the paper's Fig. 4)\n\n");
+    table_head(&mut s, "n");
+    for (n, cells) in &sweep {
+        table_row(&mut s, &n.to_string(), cells, |c| {
+            format!("{:.0}", 100.0 * c.solved / c.runs)
+        });
+    }
+    s.push_str("\n**Mean cost ± standard deviation** over the solved runs (Figs. 5 and 6)\n\n");
+    table_head(&mut s, "n");
+    for (n, cells) in &sweep {
+        table_row(&mut s, &n.to_string(), cells, |c| {
+            if c.solved == 0.0 {
+                "–".into()
+            } else {
+                format!("{:.2} ± {:.2}", c.cost, c.cost_std)
+            }
+        });
+    }
+    s.push_str("\n**Query time: mean (max) [s]**, and the roadmap's build time (Fig. 7)\n\n");
+    let _ = write!(s, "| n | roadmap [s] |");
+    for k in 1..=TASKS {
+        let _ = write!(s, " {k} |");
+    }
+    s.push_str("\n|---|---:|");
+    for _ in 0..TASKS {
+        s.push_str("---:|");
+    }
+    s.push('\n');
+    // Over the solved runs of every task (the bench's figures are over solved runs).
+    let roadmap_mean = |cells: &[Option<Cell>]| -> Option<f64> {
+        let v: Vec<f64> = cells
+            .iter()
+            .flatten()
+            .filter(|c| c.solved > 0.0)
+            .map(|c| c.roadmap_s)
+            .collect();
+        (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+    };
+    for (n, cells) in &sweep {
+        let roadmap = roadmap_mean(cells).map_or_else(|| "–".into(), |r| format!("{r:.2}"));
+        let queries: Vec<Option<Cell>> =
+            cells.iter().map(|c| c.filter(|c| c.solved > 0.0)).collect();
+        table_row(&mut s, &format!("{n} | {roadmap}"), &queries, |c| {
+            format!("{:.3} ({:.3})", c.query_s, c.query_max_s)
+        });
+    }
+
+    // Table II.
+    let largest = sweep.last().map(|(_, r)| r.clone()).unwrap_or_default();
+    let n_max = sweep.last().map_or(0.0, |(n, _)| *n);
+    let ours = [
+        ("PTR", row(&dir.join("ptr_raw"))?),
+        ("PTR post-p.", row(&dir.join("ptr"))?),
+        ("RMR*", row(&dir.join("rmr_raw"))?),
+        ("RMR* post-p.", largest.clone()),
+    ];
+    let _ = writeln!(
+        s,
+        "\n**Table II**: mean cost [standard error of the mean], RMR* at n = {n_max}; the paper's figures for comparison (its scene, not ours)\n"
+    );
+    table_head(&mut s, "");
+    for (label, cells) in &ours {
+        table_row(&mut s, &format!("{label} (mopl)"), cells, mean_sem);
+    }
+    for (label, costs) in PAPER {
+        let _ = write!(s, "| {label} (paper) |");
+        for c in costs {
+            let _ = write!(s, " {c} |");
+        }
+        s.push('\n');
+    }
+    let ratio = |a: &[Option<Cell>], b: &[Option<Cell>]| -> Vec<String> {
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| match (x, y) {
+                (Some(x), Some(y)) if x.solved > 0.0 && y.solved > 0.0 => {
+                    format!("{:.2}×", x.cost / y.cost)
+                }
+                _ => "–".into(),
+            })
+            .collect()
+    };
+    let _ = write!(s, "| PTR / RMR*, both post-p. (mopl) |");
+    for r in ratio(&ours[1].1, &ours[3].1) {
+        let _ = write!(s, " {r} |");
+    }
+    let _ = write!(s, "\n| PTR / RMR*, both post-p. (paper) |");
+    for k in 0..TASKS {
+        let _ = write!(s, " {:.2}× |", PAPER[1].1[k] / PAPER[3].1[k]);
+    }
+    s.push_str("\n\n");
+
+    // The charts.
+    let per_task = |f: &dyn Fn(&Cell) -> Option<f64>| -> Vec<Series> {
+        (0..TASKS)
+            .map(|k| Series {
+                label: format!("task {}", k + 1),
+                points: sweep
+                    .iter()
+                    .filter_map(|(n, cells)| cells[k].as_ref().and_then(f).map(|v| (*n, v)))
+                    .collect(),
+                colour: COLOURS[k],
+                axis: Axis::Left,
+            })
+            .collect()
+    };
+    let solved_cost = |c: &Cell| (c.solved > 0.0).then_some(c.cost);
+    let mut times = per_task(&|c: &Cell| (c.solved > 0.0).then_some(c.query_s));
+    for t in &mut times {
+        t.label = format!("query, {}", t.label);
+    }
+    times.push(Series {
+        label: "roadmap".into(),
+        points: sweep
+            .iter()
+            .filter_map(|(n, c)| roadmap_mean(c).map(|r| (*n, r)))
+            .collect(),
+        colour: COLOURS[7],
+        axis: Axis::Left,
+    });
+    let charts = [
+        (
+            "rmr_success.svg",
+            Chart {
+                title: "RMR*: success rate (the paper's Fig. 4)".into(),
+                left_label: "solved [%]".into(),
+                series: per_task(&|c: &Cell| Some(100.0 * c.solved / c.runs)),
+                ..Chart::default()
+            },
+        ),
+        (
+            "rmr_cost.svg",
+            Chart {
+                title: "RMR*: mean cost (the paper's Fig. 5)".into(),
+                left_label: "mean cost".into(),
+                series: per_task(&solved_cost),
+                ..Chart::default()
+            },
+        ),
+        (
+            "rmr_spread.svg",
+            Chart {
+                title: "RMR*: spread of the cost".into(),
+                left_label: "standard deviation of the cost".into(),
+                series: per_task(&|c: &Cell| (c.solved > 1.0).then_some(c.cost_std)),
+                ..Chart::default()
+            },
+        ),
+        (
+            "rmr_times.svg",
+            Chart {
+                title: "RMR*: query and roadmap times (the paper's Fig. 7)".into(),
+                left_label: "mean time [s]".into(),
+                left_log: true,
+                series: times,
+                ..Chart::default()
+            },
+        ),
+    ];
+    for (file, mut chart) in charts {
+        chart.x_label = "size step n (N_c = 10n, N_i = 100n, N_t = n)".into();
+        let path = figures.join(file);
+        std::fs::write(&path, render(&chart))
+            .map_err(|e| format!("{}: cannot write the chart: {e}", path.display()))?;
+        let _ = writeln!(s, "![{}]({})\n", chart.title, path.display());
+    }
+    Ok(s)
+}
