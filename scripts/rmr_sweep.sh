@@ -6,7 +6,7 @@
 #
 #   scripts/rmr_sweep.sh                      n = 1 … 25 and 30 runs each, as the paper
 #                                             (many hours on 2 cores)
-#   NS="1 2 3 5 7 10 15 20 25" RUNS=10 scripts/rmr_sweep.sh    the committed figures
+#   NS="1 2 3 5 7 10 15 20 25" scripts/rmr_sweep.sh    the committed figures (about an hour)
 #
 # Every run builds its own roadmap, two runs at a time. Run it on a quiet machine: the
 # roadmap and query times are wall-clock times.
@@ -20,6 +20,11 @@ out=target/benchmarks/rmr
 rm -rf "$out"
 mkdir -p "$out" docs
 
+# The commit the binary is built from (the runs take hours; later edits are not in it).
+commit=$(git rev-parse --short HEAD)
+if ! git diff --quiet HEAD -- '*.rs' '*.ron' '*.toml' '*.urdf'; then
+    commit="$commit (with uncommitted changes)"
+fi
 cargo build --release --quiet -p mopl-scenarios
 mopl=target/release/mopl
 rmr='planner: (kind: "rmr_star", params: (n: 25, transition_cost: 3.0, placements: ["upper", "box"])),'
@@ -47,10 +52,6 @@ ptr_raw='planner: (kind: "ptr", params: (transition_cost: 3.0, shortcuts: 0, pla
 variant ptr "s|${rmr//\[/\\[}|$ptr|" 'kind: "ptr"'
 variant ptr_raw "s|${rmr//\[/\\[}|$ptr_raw|" 'shortcuts: 0'
 
-commit=$(git rev-parse --short HEAD)
-if ! git diff --quiet HEAD --; then
-    commit="$commit (with uncommitted changes)"
-fi
 section=$out/section.md
 {
     echo "<!-- rmr: begin (scripts/rmr_sweep.sh writes this section) -->"

@@ -89,6 +89,8 @@ struct Query {
 /// RRT-Connect between two configurations: tree 0 grows from the start, tree 1 from the goal.
 struct Connect {
     trees: [Vec<(Vec<f64>, usize)>; 2],
+    /// Was the straight motion between the two tried (it is, first)?
+    tried_straight: bool,
 }
 
 /// What an in-contact search needs.
@@ -137,6 +139,7 @@ impl Connect {
     fn new(from: Vec<f64>, to: Vec<f64>) -> Connect {
         Connect {
             trees: [vec![(from, usize::MAX)], vec![(to, usize::MAX)]],
+            tried_straight: false,
         }
     }
 
@@ -159,7 +162,8 @@ impl Connect {
         checker: &mut Checker,
         rng: &mut Rng,
     ) -> Option<Vec<Vec<f64>>> {
-        if self.trees[0].len() == 1 && self.trees[1].len() == 1 {
+        if !self.tried_straight {
+            self.tried_straight = true;
             let (a, b) = (self.trees[0][0].0.clone(), self.trees[1][0].0.clone());
             if mode.free(checker, &a, &b) {
                 return Some(vec![a, b]);
