@@ -331,7 +331,9 @@ pub struct CheckScope<'a> {
     /// Test only this object's pairs — with the links and, when `moving_objects` counts it as
     /// moving, with the obstacles and the other objects — for a robot known to be free of
     /// everything else (RMR*'s shared roadmap is checked once without the object). An object
-    /// at rest is not tested against what it rests on.
+    /// at rest is tested against the links alone: its pose is fixed, and where it rests was
+    /// checked when it was placed (it rests 1 mm above its support, which would make every
+    /// clearance tiny).
     pub only_object: Option<usize>,
 }
 

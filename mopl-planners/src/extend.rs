@@ -54,8 +54,8 @@ impl<'a> Checker<'a> {
         }
     }
 
-    /// The scope of a contact for a motion whose robot is known free of obstacles and of
-    /// itself: only `object`'s pairs are tested (RMR*'s shared roadmap edges, checked once
+    /// The scope of a contact for a motion whose robot is known free of obstacles, of the
+    /// other objects and of itself: only `object`'s pairs are tested (RMR*'s shared roadmap edges, checked once
     /// without the object).
     pub fn object_scope(&self, contact: &Contact, object: usize) -> Scope {
         Scope {

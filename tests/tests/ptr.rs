@@ -86,3 +86,22 @@ fn bad_ptr_parameters_are_clear_scenario_errors() {
         assert!(e.contains("cube.ron:") && e.contains(says), "{params}: {e}");
     }
 }
+
+#[test]
+fn ptr_stops_at_the_vertex_cap() {
+    let b = task(2, "");
+    let outcome = b.planner.plan(&mopl_core::PlanContext {
+        problem: &b.problem,
+        sampler: &*b.sampler,
+        metric: &*b.metric,
+        termination: mopl_core::Termination {
+            time_limit: Some(std::time::Duration::from_secs(60)),
+            max_iterations: None,
+            max_vertices: Some(200),
+        },
+        seed: 1,
+    });
+    assert_eq!(outcome.kind, mopl_core::OutcomeKind::VertexLimit);
+    assert!(outcome.trajectory.is_none());
+    assert!(outcome.stats.vertices >= 200 && outcome.stats.collision_checks > 0);
+}

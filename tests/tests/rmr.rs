@@ -336,3 +336,51 @@ fn the_shared_roadmap_keeps_the_edges_free_without_the_object_and_only_those() {
     }
     assert!(kept > 100 && dropped > 0, "kept {kept}, dropped {dropped}");
 }
+
+#[test]
+fn a_roadmap_that_does_not_fit_together_is_refused_not_a_panic() {
+    use mopl_core::Planner;
+    let b = task(1, 2);
+    let p = &b.problem;
+    let roadmap = planner(2).build_roadmap(p, 5).expect("a roadmap");
+    let accepts = |r: &mopl_planners::rmr::Roadmap| {
+        planner(2)
+            .with_roadmap(std::sync::Arc::new(r.clone()))
+            .check(p)
+    };
+    accepts(&roadmap).expect("the roadmap as built fits");
+    let n = roadmap.len() as u32;
+    type Corrupt = Box<dyn Fn(&mut mopl_planners::rmr::Roadmap)>;
+    let corruptions: Vec<(&str, Corrupt)> = vec![
+        ("neighbour", Box::new(move |r| r.neighbours[0].push(n))),
+        (
+            "bitsets",
+            Box::new(|r| {
+                r.valid.pop();
+            }),
+        ),
+        (
+            "refers to",
+            Box::new(move |r| r.transitions[0].links[1].push(n)),
+        ),
+        ("refers to", Box::new(|r| r.transitions[0].q.push(0.0))),
+        (
+            "two placements",
+            Box::new(|r| {
+                r.transitions[0].contacts[1] = r.transitions[0].contacts[0];
+            }),
+        ),
+        (
+            "joints",
+            Box::new(|r| {
+                r.nodes[3].pop();
+            }),
+        ),
+    ];
+    for (says, corrupt) in corruptions {
+        let mut r = roadmap.clone();
+        corrupt(&mut r);
+        let e = accepts(&r).expect_err("refused");
+        assert!(e.contains("not whole") && e.contains(says), "{says}: {e}");
+    }
+}

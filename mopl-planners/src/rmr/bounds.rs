@@ -32,7 +32,8 @@ pub(crate) struct Bounds {
     cache: Vec<Vec<f64>>,
 }
 
-/// Is the distance from `a` to `b` below `limit`? It if so. Stops summing once past the limit.
+/// Is the distance from `a` to `b` below `limit`? The distance if so. Stops summing once past
+/// the limit.
 fn within(a: &[f64], b: &[f64], limit: f64) -> Option<f64> {
     let l2 = limit * limit;
     let mut s = 0.0;

@@ -191,10 +191,8 @@ impl Planner for RmrStar {
                 near(&key)
             ));
         }
-        if r.nodes.iter().any(|q| q.len() != problem.robot.dof()) {
-            return Err("the roadmap's configurations do not fit the robot".into());
-        }
-        Ok(())
+        r.check_whole(problem)
+            .map_err(|e| format!("the roadmap is not whole: {e}"))
     }
 
     fn plan(&self, ctx: &PlanContext) -> Outcome {

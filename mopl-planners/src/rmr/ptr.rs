@@ -279,11 +279,12 @@ impl Planner for Ptr {
 
     fn plan(&self, ctx: &PlanContext) -> Outcome {
         let started = Instant::now();
-        let deadline = ctx.termination.time_limit.map(|t| started + t);
+        let limits = ctx.termination.start();
         let problem = ctx.problem;
         let mut stats = PlanStats::default();
         let failed = |kind, mut stats: PlanStats| {
             stats.total_s = started.elapsed().as_secs_f64();
+            (stats.collision_checks, stats.collision_checks_free) = problem.world.counts();
             Outcome {
                 kind,
                 trajectory: None,
@@ -338,13 +339,16 @@ impl Planner for Ptr {
             }
         }
         let p = &self.params;
-        let max_iterations = ctx.termination.max_iterations.unwrap_or(u64::MAX);
         while finished.is_none() {
-            if deadline.is_some_and(|d| Instant::now() >= d) {
-                return failed(OutcomeKind::TimedOut, stats);
-            }
-            if stats.iterations >= max_iterations {
-                return failed(OutcomeKind::IterationLimit, stats);
+            // Vertices: the tree's contacts and every pending query's RRT vertices, which is
+            // what a run's memory grows with.
+            stats.vertices = nodes.len() as u64
+                + queries
+                    .iter()
+                    .map(|q| (q.rrt.trees[0].len() + q.rrt.trees[1].len()) as u64)
+                    .sum::<u64>();
+            if let Some(kind) = limits.check(stats.iterations, stats.vertices) {
+                return failed(kind, stats);
             }
             stats.iterations += 1;
             if queries.is_empty() || rng.random_bool(0.5) {
@@ -384,7 +388,6 @@ impl Planner for Ptr {
             };
             let found = query.rrt.run(p.batch, &mode, &mut checker, &mut rng);
             query.spent += p.batch;
-            stats.vertices += p.batch as u64;
             let Some(motion) = found else {
                 if query.spent >= p.limit {
                     queries.swap_remove(k);
@@ -448,7 +451,6 @@ impl Planner for Ptr {
         (stats.transits, stats.pushes, stats.transfers) =
             (transits as u64, pushes as u64, transfers as u64);
         stats.path_length_m = t.tool_length(&*problem.robot, problem.resolution);
-        stats.edges = nodes.len() as u64;
         let (q, f) = problem.world.counts();
         (stats.collision_checks, stats.collision_checks_free) = (q, f);
         stats.total_s = started.elapsed().as_secs_f64();

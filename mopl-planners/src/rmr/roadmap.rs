@@ -92,9 +92,9 @@ pub struct Roadmap {
     pub transitions: Vec<Transition>,
 }
 
-/// What a roadmap depends on, as text: the robot, its limits and the collision resolution; the
-/// obstacles; the object, the gripper and the supports placements are sampled on; the other
-/// objects where they start. Two problems with the same key can share a roadmap (tasks in one
+/// What a roadmap depends on, as text: the robot (limits, link shapes, self-collision pairs,
+/// link poses at mid-range) and the collision resolution; the obstacles; the supports, the
+/// object and the gripper model; the other objects where they start. Two problems with the same key can share a roadmap (tasks in one
 /// scene differ in the object's start and goal only).
 pub fn scene_key(problem: &Problem, contacts: &RigidContacts) -> String {
     use std::fmt::Write;
@@ -103,7 +103,26 @@ pub fn scene_key(problem: &Problem, contacts: &RigidContacts) -> String {
     for l in robot.limits() {
         let _ = write!(key, "[{}, {}]", l.min, l.max);
     }
-    let _ = write!(key, "), resolution {}; obstacles", problem.resolution);
+    // The links' shapes, the self-collision pairs and where the links are at the joints'
+    // midpoints stand for the kinematics, the base pose and the tool frame.
+    let mid: Vec<f64> = robot
+        .limits()
+        .iter()
+        .map(|l| 0.5 * (l.min + l.max))
+        .collect();
+    let mut poses = vec![Iso3::identity(); robot.links().len()];
+    robot.link_poses(&mid, &mut poses);
+    let _ = write!(
+        key,
+        "), links {:?}, self pairs {:?}, at mid-range {:?}; resolution {}; obstacles",
+        robot.links(),
+        robot.self_collision_pairs(),
+        poses
+            .iter()
+            .map(|p| (p.translation.vector, p.rotation.scaled_axis()))
+            .collect::<Vec<_>>(),
+        problem.resolution
+    );
     for (name, pose, shape) in problem.world.obstacles() {
         let t = pose.translation.vector;
         let r = pose.rotation.scaled_axis();
@@ -117,7 +136,7 @@ pub fn scene_key(problem: &Problem, contacts: &RigidContacts) -> String {
     let _ = write!(key, " supports {:?};", problem.supports);
     let _ = write!(key, " object {:?}; {:?}", problem.objects[i], contacts);
     for (k, o) in problem.objects.iter().enumerate().filter(|(k, _)| *k != i) {
-        let _ = write!(key, "; {} at {:?}", o.name, problem.start.objects[k]);
+        let _ = write!(key, "; {o:?} at {:?}", problem.start.objects[k]);
     }
     key
 }
@@ -245,6 +264,56 @@ impl Roadmap {
         roadmap.transitions =
             roadmap.connect_pairs(problem, contacts, &pairs, seed, Stream::Transition);
         roadmap
+    }
+
+    /// Does the roadmap fit `problem` whole — every configuration as long as the robot's
+    /// joints, every index in range, a validity bitset per contact covering every node, every
+    /// transition between a placement and a grasp? A roadmap read from a file may not, and a
+    /// query must not index out of it.
+    pub fn check_whole(&self, problem: &Problem) -> Result<(), String> {
+        let (dof, n, contacts) = (problem.robot.dof(), self.nodes.len(), self.contacts.len());
+        if let Some(i) = self.nodes.iter().position(|q| q.len() != dof) {
+            return Err(format!(
+                "node {i} has {} joints, the robot {dof}",
+                self.nodes[i].len()
+            ));
+        }
+        if self.neighbours.len() != n {
+            return Err(format!(
+                "{} neighbour lists for {n} nodes",
+                self.neighbours.len()
+            ));
+        }
+        for (i, ns) in self.neighbours.iter().enumerate() {
+            if let Some(j) = ns.iter().find(|&&j| j as usize >= n) {
+                return Err(format!("node {i}'s neighbour {j} is not a node"));
+            }
+        }
+        if self.valid.len() != contacts || self.valid.iter().any(|v| v.len() != n.div_ceil(64)) {
+            return Err("the validity bitsets do not match the contacts and nodes".into());
+        }
+        for (c, sigma) in self.contacts.iter().enumerate() {
+            if let ContactState::Placed { support, .. } = sigma
+                && *support >= problem.supports.len()
+            {
+                return Err(format!(
+                    "contact {c} rests on support {support}, which the scene lacks"
+                ));
+            }
+        }
+        for (t, tr) in self.transitions.iter().enumerate() {
+            let whole = tr.q.len() == dof
+                && tr.contacts.iter().all(|&c| (c as usize) < contacts)
+                && tr.links.iter().flatten().all(|&m| (m as usize) < n);
+            if !whole {
+                return Err(format!("transition {t} refers to what the roadmap lacks"));
+            }
+            let [a, b] = tr.contacts.map(|c| self.contacts[c as usize].is_placed());
+            if a == b {
+                return Err(format!("transition {t} joins two placements or two grasps"));
+            }
+        }
+        Ok(())
     }
 
     /// Number of nodes of the shared PRM*.
