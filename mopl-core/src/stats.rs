@@ -84,6 +84,18 @@ pub struct Outcome {
     pub stats: PlanStats,
 }
 
+impl PlanStats {
+    /// Fills the rows that describe a returned plan: its vertices, the tool's path length
+    /// (sampled at `resolution`) and the number of transit, push and transfer segments.
+    pub fn record_path(&mut self, t: &Trajectory, robot: &dyn crate::Robot, resolution: f64) {
+        self.path_vertices = t.vertex_count() as u64;
+        self.path_length_m = t.tool_length(robot, resolution);
+        let (transits, pushes, transfers) = t.primitive_counts();
+        (self.transits, self.pushes, self.transfers) =
+            (transits as u64, pushes as u64, transfers as u64);
+    }
+}
+
 impl Outcome {
     /// True when a plan was found.
     pub fn solved(&self) -> bool {

@@ -483,10 +483,7 @@ impl Planner for Mopl {
         stats.collision_checks = queries - queries0;
         stats.collision_checks_free = free - free0;
         if let Some(t) = &trajectory {
-            stats.path_vertices = t.vertex_count() as u64;
-            stats.path_length_m = t.tool_length(&*problem.robot, problem.resolution);
-            let (tr, pu, tf) = t.primitive_counts();
-            (stats.transits, stats.pushes, stats.transfers) = (tr as u64, pu as u64, tf as u64);
+            stats.record_path(t, &*problem.robot, problem.resolution);
         }
         stats.total_s = run.started().elapsed().as_secs_f64();
         Outcome {

@@ -240,11 +240,7 @@ impl Planner for RmrStar {
         match found.trajectory {
             Some(t) => {
                 stats.cost = found.cost;
-                stats.path_vertices = t.vertex_count() as u64;
-                let (transits, pushes, transfers) = t.primitive_counts();
-                (stats.transits, stats.pushes, stats.transfers) =
-                    (transits as u64, pushes as u64, transfers as u64);
-                stats.path_length_m = t.tool_length(&*problem.robot, problem.resolution);
+                stats.record_path(&t, &*problem.robot, problem.resolution);
                 Outcome {
                     kind: OutcomeKind::Solved,
                     trajectory: Some(t),
@@ -307,12 +303,28 @@ fn check_task(
     if problem.support_of(&start).is_none() {
         return Err("the object must start on a support".into());
     }
-    match &problem.goal.robot {
-        g if g.iter().all(|c| matches!(c, mopl_core::CoordGoal::Free))
-            || g.iter().all(mopl_core::CoordGoal::is_fixed) =>
-        {
-            Ok(())
+    robot_goal(problem).map(|_| ())
+}
+
+/// The robot's goal configuration when the goal fixes every joint, `None` when it leaves every
+/// joint free; anything between is refused (neither planner plans to a partial robot goal).
+fn robot_goal(problem: &Problem) -> Result<Option<Vec<f64>>, String> {
+    let g = &problem.goal.robot;
+    if g.iter().all(|c| matches!(c, mopl_core::CoordGoal::Free)) {
+        Ok(None)
+    } else if g.iter().all(mopl_core::CoordGoal::is_fixed) {
+        Ok(Some(g.iter().map(|c| c.project(0.0)).collect()))
+    } else {
+        Err("the robot goal must be all free or all fixed".into())
+    }
+}
+
+/// Is `sigma` a placement of `object` in its goal region?
+fn in_goal(problem: &Problem, object: usize, sigma: &ContactState) -> bool {
+    match sigma {
+        ContactState::Placed { pose, .. } => {
+            problem.goal.objects[object].accepts(pose, problem.goal.tolerance)
         }
-        _ => Err("the robot goal must be all free or all fixed".into()),
+        ContactState::Held { .. } => false,
     }
 }

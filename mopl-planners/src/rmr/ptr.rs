@@ -10,9 +10,7 @@
 use std::time::Instant;
 
 use mopl_core::space::joint_distance;
-use mopl_core::{
-    CoordGoal, Iso3, Outcome, OutcomeKind, PlanContext, PlanStats, Planner, Problem, Rng,
-};
+use mopl_core::{Iso3, Outcome, OutcomeKind, PlanContext, PlanStats, Planner, Problem, Rng};
 use rand::{RngExt, SeedableRng};
 use serde::Deserialize;
 
@@ -86,6 +84,12 @@ struct Query {
     spent: usize,
 }
 
+/// Adds `q` to the pending queries and its vertices to their count.
+fn pend(queries: &mut Vec<Query>, vertices: &mut usize, q: Query) {
+    *vertices += q.rrt.size();
+    queries.push(q);
+}
+
 /// RRT-Connect between two configurations: tree 0 grows from the start, tree 1 from the goal.
 struct Connect {
     trees: [Vec<(Vec<f64>, usize)>; 2],
@@ -141,6 +145,11 @@ impl Connect {
             trees: [vec![(from, usize::MAX)], vec![(to, usize::MAX)]],
             tried_straight: false,
         }
+    }
+
+    /// Vertices of both trees.
+    fn size(&self) -> usize {
+        self.trees[0].len() + self.trees[1].len()
     }
 
     /// Adds one step towards `q` to tree `t`; the new vertex's index when free.
@@ -254,12 +263,10 @@ impl Ptr {
         contacts: &RigidContacts,
         rng: &mut Rng,
     ) -> Option<ContactState> {
-        let goal = &problem.goal.objects[contacts.object()];
         (0..100).find_map(|_| {
-            contacts.sample_placement(problem, rng).filter(|s| match s {
-                ContactState::Placed { pose, .. } => goal.accepts(pose, problem.goal.tolerance),
-                ContactState::Held { .. } => false,
-            })
+            contacts
+                .sample_placement(problem, rng)
+                .filter(|s| super::in_goal(problem, contacts.object(), s))
         })
     }
 }
@@ -295,22 +302,13 @@ impl Planner for Ptr {
             return failed(OutcomeKind::Exhausted, stats);
         };
         let i = contacts.object();
-        let robot_goal: Option<Vec<f64>> = match &problem.goal.robot {
-            g if g.iter().all(CoordGoal::is_fixed) => {
-                Some(g.iter().map(|c| c.project(0.0)).collect())
-            }
-            _ => None,
-        };
         let start = problem.start.objects[i];
-        let Some(support) = problem.support_of(&start) else {
+        let (Ok(robot_goal), Some(support)) =
+            (super::robot_goal(problem), problem.support_of(&start))
+        else {
             return failed(OutcomeKind::Exhausted, stats);
         };
-        let in_goal = |sigma: &ContactState| match sigma {
-            ContactState::Placed { pose, .. } => {
-                problem.goal.objects[i].accepts(pose, problem.goal.tolerance)
-            }
-            ContactState::Held { .. } => false,
-        };
+        let in_goal = |sigma: &ContactState| super::in_goal(problem, i, sigma);
         let mut rng = Rng::seed_from_u64(ctx.seed);
         let mut checker = Checker::new(problem);
         let mut links = vec![Iso3::identity(); problem.robot.links().len()];
@@ -324,29 +322,31 @@ impl Planner for Ptr {
             motion: Vec::new(),
         }];
         let mut queries: Vec<Query> = Vec::new();
+        // The pending queries' RRT vertices, kept up to date rather than summed per iteration.
+        let mut rrt_vertices = 0usize;
         let mut finished: Option<(usize, Vec<Vec<f64>>)> = None;
         if in_goal(&nodes[0].sigma) {
             let q = nodes[0].q.clone();
             match &robot_goal {
                 None => finished = Some((0, vec![q])),
-                Some(g) => queries.push(Query {
-                    parent: 0,
-                    sigma: None,
-                    rrt: Connect::new(q, g.clone()),
-                    q: g.clone(),
-                    spent: 0,
-                }),
+                Some(g) => pend(
+                    &mut queries,
+                    &mut rrt_vertices,
+                    Query {
+                        parent: 0,
+                        sigma: None,
+                        rrt: Connect::new(q, g.clone()),
+                        q: g.clone(),
+                        spent: 0,
+                    },
+                ),
             }
         }
         let p = &self.params;
         while finished.is_none() {
             // Vertices: the tree's contacts and every pending query's RRT vertices, which is
             // what a run's memory grows with.
-            stats.vertices = nodes.len() as u64
-                + queries
-                    .iter()
-                    .map(|q| (q.rrt.trees[0].len() + q.rrt.trees[1].len()) as u64)
-                    .sum::<u64>();
+            stats.vertices = (nodes.len() + rrt_vertices) as u64;
             if let Some(kind) = limits.check(stats.iterations, stats.vertices) {
                 return failed(kind, stats);
             }
@@ -368,13 +368,17 @@ impl Planner for Ptr {
                 else {
                     continue;
                 };
-                queries.push(Query {
-                    parent: from,
-                    sigma: Some(next),
-                    rrt: Connect::new(nodes[from].q.clone(), q.clone()),
-                    q,
-                    spent: 0,
-                });
+                pend(
+                    &mut queries,
+                    &mut rrt_vertices,
+                    Query {
+                        parent: from,
+                        sigma: Some(next),
+                        rrt: Connect::new(nodes[from].q.clone(), q.clone()),
+                        q,
+                        spent: 0,
+                    },
+                );
                 continue;
             }
             // Work on a pending query.
@@ -386,15 +390,18 @@ impl Planner for Ptr {
                 sigma: nodes[query.parent].sigma,
                 step: p.step,
             };
+            let before = query.rrt.size();
             let found = query.rrt.run(p.batch, &mode, &mut checker, &mut rng);
+            rrt_vertices += query.rrt.size() - before;
             query.spent += p.batch;
             let Some(motion) = found else {
                 if query.spent >= p.limit {
-                    queries.swap_remove(k);
+                    rrt_vertices -= queries.swap_remove(k).rrt.size();
                 }
                 continue;
             };
             let query = queries.swap_remove(k);
+            rrt_vertices -= query.rrt.size();
             let Some(sigma) = query.sigma else {
                 finished = Some((query.parent, motion));
                 break;
@@ -409,13 +416,17 @@ impl Planner for Ptr {
             if in_goal(&sigma) {
                 match &robot_goal {
                     None => finished = Some((reached, vec![query.q])),
-                    Some(g) => queries.push(Query {
-                        parent: reached,
-                        sigma: None,
-                        rrt: Connect::new(query.q.clone(), g.clone()),
-                        q: g.clone(),
-                        spent: 0,
-                    }),
+                    Some(g) => pend(
+                        &mut queries,
+                        &mut rrt_vertices,
+                        Query {
+                            parent: reached,
+                            sigma: None,
+                            rrt: Connect::new(query.q.clone(), g.clone()),
+                            q: g.clone(),
+                            spent: 0,
+                        },
+                    ),
                 }
             }
         }
@@ -446,13 +457,8 @@ impl Planner for Ptr {
         }
         let t = trajectory(problem, &contacts, &states, &runs, &self.name);
         stats.cost = Some(runs_cost(&runs, p.transition_cost));
-        stats.path_vertices = t.vertex_count() as u64;
-        let (transits, pushes, transfers) = t.primitive_counts();
-        (stats.transits, stats.pushes, stats.transfers) =
-            (transits as u64, pushes as u64, transfers as u64);
-        stats.path_length_m = t.tool_length(&*problem.robot, problem.resolution);
-        let (q, f) = problem.world.counts();
-        (stats.collision_checks, stats.collision_checks_free) = (q, f);
+        stats.record_path(&t, &*problem.robot, problem.resolution);
+        (stats.collision_checks, stats.collision_checks_free) = problem.world.counts();
         stats.total_s = started.elapsed().as_secs_f64();
         Outcome {
             kind: OutcomeKind::Solved,

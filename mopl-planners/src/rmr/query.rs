@@ -10,7 +10,7 @@ use std::collections::{BinaryHeap, HashSet};
 use std::time::Instant;
 
 use mopl_core::space::joint_distance;
-use mopl_core::{Config, CoordGoal, PrimitiveKind, Problem, Rng, Segment, Trajectory};
+use mopl_core::{Config, PrimitiveKind, Problem, Rng, Segment, Trajectory};
 use rand::RngExt;
 
 use super::bounds::Bounds;
@@ -374,11 +374,7 @@ pub fn query(
     let support = problem
         .support_of(&start_pose)
         .ok_or_else(|| format!("object {i} does not start on a support"))?;
-    let robot_goal = match &problem.goal.robot {
-        g if g.iter().all(|c| matches!(c, CoordGoal::Free)) => None,
-        g if g.iter().all(CoordGoal::is_fixed) => Some(g.iter().map(|c| c.project(0.0)).collect()),
-        _ => return Err("RMR* needs a robot goal that is all free or all fixed".into()),
-    };
+    let robot_goal = super::robot_goal(problem)?;
     let (n_contacts, n_transitions) = (roadmap.contacts.len(), roadmap.transitions.len());
     let start_sigma = ContactState::Placed {
         pose: start_pose,
@@ -412,12 +408,7 @@ fn search_and_build(
     let goal_contacts: Vec<bool> = roadmap
         .contacts
         .iter()
-        .map(|sigma| match sigma {
-            ContactState::Placed { pose, .. } => {
-                problem.goal.objects[i].accepts(pose, problem.goal.tolerance)
-            }
-            ContactState::Held { .. } => false,
-        })
+        .map(|sigma| super::in_goal(problem, i, sigma))
         .collect();
     // The sides joined to each (contact, node), as one array sorted by key (counting sort).
     let key = |c: u32, n: u32| c as usize * roadmap.len() + n as usize;

@@ -216,18 +216,7 @@ impl Roadmap {
             .into_par_iter()
             .map(|i| nearest(&nodes, &nodes[i], k, |j| j != i))
             .collect();
-        let mut neighbours = vec![Vec::new(); nodes.len()];
-        for (i, ns) in near.iter().enumerate() {
-            for &j in ns {
-                neighbours[i].push(j);
-                neighbours[j as usize].push(i as u32);
-            }
-        }
-        for n in &mut neighbours {
-            n.sort_unstable();
-            n.dedup();
-        }
-        let neighbours = free_edges(problem, &nodes, &neighbours, &empty);
+        let neighbours = free_edges(problem, &nodes, &symmetric(&near), &empty);
 
         let sampled: Vec<ContactState> = (0..sizes.contacts as u64)
             .into_par_iter()
@@ -422,8 +411,14 @@ fn free_edges(
             },
         )
         .collect();
-    let mut out = vec![Vec::new(); nodes.len()];
-    for (i, js) in upper.iter().enumerate() {
+    symmetric(&upper)
+}
+
+/// The undirected graph of directed adjacency lists: j in i's list puts each in the other's;
+/// every list ascending, without repeats.
+fn symmetric(lists: &[Vec<u32>]) -> Vec<Vec<u32>> {
+    let mut out = vec![Vec::new(); lists.len()];
+    for (i, js) in lists.iter().enumerate() {
         for &j in js {
             out[i].push(j);
             out[j as usize].push(i as u32);
@@ -431,6 +426,7 @@ fn free_edges(
     }
     for n in &mut out {
         n.sort_unstable();
+        n.dedup();
     }
     out
 }
