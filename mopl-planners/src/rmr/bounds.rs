@@ -1,6 +1,7 @@
 //! RMR*'s search heuristic: lower bounds of the cost to the goal over the roadmap's transitions
 //! alone, collisions ignored. Within a contact any two of its transitions are joined straight
-//! (their joint distance), a change of contact costs C_t; a vertex's bound is the cheapest
+//! (the joint distance between their retreats there), a change of contact costs C_t plus the
+//! retreats on either side; a vertex's bound is the cheapest
 //! straight way to one of its contact's transitions plus that transition's bound. Admissible
 //! and consistent (the joint distance obeys the triangle inequality and every motion is at
 //! least as long as the straight line).
@@ -58,6 +59,11 @@ impl Bounds {
     ) -> Bounds {
         let dof = transitions.first().map_or(0, |t| t.q.len());
         let mut contacts: Vec<Sides> = (0..goal.len()).map(|_| Sides::default()).collect();
+        // A change of contact through a transition: C_t and the retreats on either side.
+        let switch: Vec<f64> = transitions
+            .iter()
+            .map(|tr| transition_cost + tr.inner())
+            .collect();
         let mut at = Vec::with_capacity(2 * transitions.len());
         for (t, tr) in transitions.iter().enumerate() {
             for s in 0..2 {
@@ -65,7 +71,7 @@ impl Bounds {
                 let sides = &mut contacts[c];
                 at.push((c as u32, sides.ids.len() as u32));
                 sides.ids.push((2 * t + s) as u32);
-                sides.qs.extend_from_slice(&tr.q);
+                sides.qs.extend_from_slice(&tr.via[s]);
                 sides.bound.push(if goal[c] { 0.0 } else { f64::INFINITY });
             }
         }
@@ -85,14 +91,15 @@ impl Bounds {
             if v > contacts[c as usize].bound[p as usize] {
                 continue;
             }
-            // The change of contact, at the same configuration.
+            // The change of contact, from one side's retreat to the other's.
             let j = i ^ 1;
             let (cj, pj) = at[j as usize];
             let other = &mut contacts[cj as usize].bound[pj as usize];
-            if v + transition_cost < *other {
-                *other = v + transition_cost;
+            let w = v + switch[i as usize / 2];
+            if w < *other {
+                *other = w;
                 switched[j as usize] = true;
-                heap.push(Reverse(((v + transition_cost).to_bits(), j)));
+                heap.push(Reverse((w.to_bits(), j)));
             }
             if goal[c as usize] || !switched[i as usize] {
                 continue;

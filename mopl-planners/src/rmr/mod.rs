@@ -42,6 +42,10 @@ pub struct RmrStarParams {
     /// Names of the supports placements are sampled on (the paper: the goal regions); all of
     /// the problem's when empty.
     pub placements: Vec<String>,
+    /// How far each transition retreats in both its contacts before it joins their roadmaps
+    /// (m): the empty hand backs off along its approach, the held object is lifted. 0: links
+    /// start at the transition itself, as in the paper.
+    pub retreat: f64,
     /// A roadmap file (written by `mopl roadmap`, relative to the scenario file) to query
     /// instead of building a roadmap per run. The scenario loader reads it.
     pub roadmap: Option<String>,
@@ -56,6 +60,7 @@ impl Default for RmrStarParams {
             object: 0,
             gripper: GripperParams::default(),
             placements: Vec::new(),
+            retreat: 0.1,
             roadmap: None,
         }
     }
@@ -84,6 +89,9 @@ impl RmrStar {
             ));
         }
         params.gripper.check()?;
+        if !(params.retreat.is_finite() && params.retreat >= 0.0) {
+            return Err(format!("retreat must be ≥ 0 m, got {}", params.retreat));
+        }
         Ok(RmrStar {
             name: name.into(),
             params,
@@ -128,6 +136,7 @@ impl RmrStar {
             problem,
             &contacts,
             Sizes::sweep(self.params.n),
+            self.params.retreat,
             seed,
         ))
     }
@@ -210,7 +219,13 @@ impl Planner for RmrStar {
         };
         let mut roadmap = match &self.roadmap {
             Some(r) => Roadmap::clone(r),
-            None => Roadmap::build(problem, &contacts, Sizes::sweep(self.params.n), ctx.seed),
+            None => Roadmap::build(
+                problem,
+                &contacts,
+                Sizes::sweep(self.params.n),
+                self.params.retreat,
+                ctx.seed,
+            ),
         };
         stats.roadmap_s = started.elapsed().as_secs_f64();
         let q0 = Instant::now();

@@ -1,8 +1,8 @@
 //! RMR*'s query phase: the start's docking roadmap (the shared PRM*'s nodes tested for the start
 //! placement, the start joined to its nearest ones, transitions to every sampled grasp), an A*
-//! search for the cheapest path into the goal region with lazy collision checking (an edge is
-//! checked when the search would settle the vertex it leads to, and a colliding one dropped;
-//! on the shared roadmap's edges, free without the object, only the object's pairs), and the
+//! search for the cheapest path into the goal region with lazy collision checking (the path
+//! found is checked, its first colliding edge dropped and the search repeated; on the shared
+//! roadmap's edges, free without the object, only the object's pairs are tested), and the
 //! path's simplification within each contact.
 
 use std::cmp::Ordering;
@@ -119,6 +119,9 @@ struct Graph<'r> {
     transition_cost: f64,
     /// Edges found colliding, and edges found free (unordered vertex pairs).
     invalid: HashSet<(Vertex, Vertex)>,
+    /// Per vertex index: is it an end of an edge in `invalid`? Few are, and the test spares
+    /// the search a hash lookup per edge it looks at.
+    near_invalid: Vec<bool>,
     free: HashSet<(Vertex, Vertex)>,
 }
 
@@ -130,7 +133,7 @@ impl Graph<'_> {
     fn q(&self, v: Vertex) -> &[f64] {
         match v {
             Vertex::Node { n, .. } => &self.roadmap.nodes[n as usize],
-            Vertex::Side { t, .. } => &self.roadmap.transitions[t as usize].q,
+            Vertex::Side { t, s } => &self.roadmap.transitions[t as usize].via[s as usize],
             Vertex::Start => &self.start,
             Vertex::Goal => self.goal.as_deref().unwrap_or(&self.start),
         }
@@ -162,7 +165,8 @@ impl Graph<'_> {
         out.clear();
         let r = self.roadmap;
         let motion = |out: &mut Vec<(Vertex, f64)>, w: Vertex| {
-            if !self.invalid.contains(&key(v, w)) {
+            let flagged = self.near_invalid[self.index(v)] && self.near_invalid[self.index(w)];
+            if !flagged || !self.invalid.contains(&key(v, w)) {
                 out.push((w, joint_distance(self.q(v), self.q(w))));
             }
         };
@@ -197,7 +201,10 @@ impl Graph<'_> {
                 for &m in &tr.links[s as usize] {
                     motion(out, Vertex::Node { c, n: m });
                 }
-                out.push((Vertex::Side { t, s: 1 - s }, self.transition_cost));
+                out.push((
+                    Vertex::Side { t, s: 1 - s },
+                    self.transition_cost + tr.inner(),
+                ));
             }
             Vertex::Start => {
                 for &m in &self.start_links {
@@ -257,23 +264,24 @@ impl Graph<'_> {
         }
     }
 
-    /// A* from the start to the cheapest terminal vertex, checking edges lazily: an edge is
-    /// checked (by `free`, once) only when the search would settle the vertex it leads to, and
-    /// a colliding one is dropped there. So the search returns the cheapest path over the free
-    /// edges — the path the paper's "search, check the path, remove, search again" converges
-    /// to — without searching again.
+    /// A* from the start to the cheapest terminal vertex over the edges not known to collide.
+    /// Without `free` it checks none: the lazy search of the paper, whose caller checks the
+    /// path found. With it, an edge is checked when the search would settle the vertex it
+    /// leads to, and dropped there if it collides: one search then returns the cheapest path
+    /// over free edges, at the price of checking the edge to every vertex it settles.
     fn search(
         &mut self,
         deadline: Option<Instant>,
         w: &mut Work,
-        free: &mut dyn FnMut(&Self, Vertex, Vertex) -> bool,
+        mut free: Option<&mut dyn FnMut(Motion) -> bool>,
     ) -> Option<(Vec<Vertex>, f64)> {
         w.stamp += 1;
         let n = self.vertex_count();
-        if w.dist.len() < n {
-            w.dist.resize(n, f64::INFINITY);
+        if w.g.len() < n {
+            w.g.resize(n, f64::INFINITY);
             w.parent.resize(n, Vertex::Start);
             w.seen.resize(n, 0);
+            w.reached.resize(n, 0);
         }
         let stamp = w.stamp;
         let mut heap = BinaryHeap::new();
@@ -295,10 +303,13 @@ impl Graph<'_> {
             if pops % 1024 == 0 && deadline.is_some_and(|d| Instant::now() >= d) {
                 return None;
             }
-            if v != parent && !self.check(parent, v, free) {
+            if let Some(free) = free.as_deref_mut()
+                && v != parent
+                && !self.check(parent, v, free)
+            {
                 continue;
             }
-            (w.dist[vi], w.parent[vi], w.seen[vi]) = (g, parent, stamp);
+            (w.parent[vi], w.seen[vi]) = (parent, stamp);
             if self.terminal(v) {
                 let mut path = vec![v];
                 let mut at = v;
@@ -311,7 +322,13 @@ impl Graph<'_> {
             }
             self.edges(v, &mut out);
             for &(u, c) in &out {
-                if w.seen[self.index(u)] != stamp {
+                let ui = self.index(u);
+                // Pushed only when better than the best way to it so far (checking on settling,
+                // that way may yet collide).
+                let better = w.seen[ui] != stamp
+                    && (free.is_some() || w.reached[ui] != stamp || g + c < w.g[ui]);
+                if better {
+                    (w.reached[ui], w.g[ui]) = (stamp, g + c);
                     let f = g + c + self.heuristic(u, &mut w.h);
                     heap.push(Entry {
                         cost: f,
@@ -325,13 +342,9 @@ impl Graph<'_> {
         None
     }
 
-    /// Is the edge from `a` to `b` free? Cached; changes of contact are free by construction.
-    fn check(
-        &mut self,
-        a: Vertex,
-        b: Vertex,
-        free: &mut dyn FnMut(&Self, Vertex, Vertex) -> bool,
-    ) -> bool {
+    /// Is the edge from `a` to `b` free? Cached. A change of contact checks the retreats on
+    /// either side, which the build left to the queries that use them.
+    fn check(&mut self, a: Vertex, b: Vertex, free: &mut dyn FnMut(Motion) -> bool) -> bool {
         let e = key(a, b);
         if self.free.contains(&e) {
             return true;
@@ -339,24 +352,78 @@ impl Graph<'_> {
         if self.invalid.contains(&e) {
             return false;
         }
-        if motion_contact(self, a, b).is_none() {
-            return true;
-        }
-        let ok = free(self, a, b);
+        let ok = self.motions(a, b).into_iter().flatten().all(&mut *free);
         if ok {
             self.free.insert(e);
         } else {
             self.invalid.insert(e);
+            let (i, j) = (self.index(a), self.index(b));
+            (self.near_invalid[i], self.near_invalid[j]) = (true, true);
         }
         ok
     }
+
+    /// The straight motions the edge from `a` to `b` makes: one inside a contact; for a change
+    /// of contact the retreat on each side that moves.
+    fn motions(&self, a: Vertex, b: Vertex) -> [Option<Motion<'_>>; 2] {
+        match (a, b) {
+            (Vertex::Side { t, .. }, Vertex::Side { t: u, .. }) if t == u => {
+                let tr = &self.roadmap.transitions[t as usize];
+                [0, 1].map(|s| {
+                    (tr.via[s] != tr.q).then(|| Motion {
+                        contact: tr.contacts[s],
+                        from: &tr.q,
+                        to: &tr.via[s],
+                        shared: false,
+                    })
+                })
+            }
+            _ => {
+                let c = match (a, b) {
+                    (Vertex::Goal, w) | (w, Vertex::Goal) => self.contact(w),
+                    _ => self.contact(a).or_else(|| self.contact(b)),
+                };
+                // Motions to a transition mostly collide next to it (the fingers sweep
+                // through the cube): checked from that end, they fail in a step or two.
+                let (a, b) = if matches!(b, Vertex::Side { .. }) {
+                    (b, a)
+                } else {
+                    (a, b)
+                };
+                let motion = c.map(|contact| Motion {
+                    contact,
+                    from: self.q(a),
+                    to: self.q(b),
+                    // Shared roadmap edges are free without the object: only its pairs are
+                    // left to test.
+                    shared: matches!((a, b), (Vertex::Node { .. }, Vertex::Node { .. })),
+                });
+                [motion, None]
+            }
+        }
+    }
 }
+
+/// A straight motion in one contact, to be checked.
+struct Motion<'a> {
+    contact: u32,
+    from: &'a [f64],
+    to: &'a [f64],
+    /// An edge of the shared roadmap: free without the object.
+    shared: bool,
+}
+
+/// Lazy searches of a query before it turns to checking as it searches.
+const LAZY_ROUNDS: u64 = 32;
 
 /// The search's arrays, kept over one query's searches.
 struct Work {
-    dist: Vec<f64>,
     parent: Vec<Vertex>,
+    /// Per vertex: the stamp of the search that settled it, and of the one that reached it
+    /// at cost `g`.
     seen: Vec<u32>,
+    reached: Vec<u32>,
+    g: Vec<f64>,
     stamp: u32,
     h: Bounds,
 }
@@ -460,8 +527,10 @@ fn search_and_build(
         side_list,
         transition_cost: params.transition_cost,
         invalid: HashSet::new(),
+        near_invalid: Vec::new(),
         free: HashSet::new(),
     };
+    graph.near_invalid = vec![false; graph.vertex_count()];
     let bounds = Bounds::new(
         &roadmap.transitions,
         &graph.goal_contacts,
@@ -469,9 +538,10 @@ fn search_and_build(
         params.transition_cost,
     );
     let mut work = Work {
-        dist: Vec::new(),
         parent: Vec::new(),
         seen: Vec::new(),
+        reached: Vec::new(),
+        g: Vec::new(),
         stamp: 0,
         h: bounds,
     };
@@ -480,36 +550,57 @@ fn search_and_build(
     out.searches = 1;
     let mut removed = Vec::new();
     let mut checked = 0;
-    let found = graph.search(params.deadline, &mut work, &mut |g, a, b| {
+    let mut free = |m: Motion| {
         checked += 1;
-        let c = motion_contact(g, a, b).expect("a motion");
-        let sigma = &roadmap.contacts[c as usize];
-        // Motions to a transition mostly collide next to it (the fingers sweep through the
-        // cube): checked from that end, they fail in a step or two.
-        let (a, b) = if matches!(b, Vertex::Side { .. }) {
-            (b, a)
-        } else {
-            (a, b)
-        };
-        // Shared roadmap edges are free without the object: only its pairs are left to test.
-        let shared = matches!((a, b), (Vertex::Node { .. }, Vertex::Node { .. }));
+        let sigma = &roadmap.contacts[m.contact as usize];
         let ok = edge_free(
             problem,
             contacts,
             &mut checker,
             sigma,
-            (g.q(a), g.q(b)),
-            shared,
+            (m.from, m.to),
+            m.shared,
         );
         if !ok {
             removed.push(RemovedEdge {
                 contact: *sigma,
-                from: g.q(a).to_vec(),
-                to: g.q(b).to_vec(),
+                from: m.from.to_vec(),
+                to: m.to.to_vec(),
             });
         }
         ok
-    });
+    };
+    // Search, check the path found, drop the edges that collide, search again: each round
+    // drops one, so it ends, with the cheapest path over free edges. Where many collide (a
+    // small roadmap, a goal out of reach) the rounds could run long: after `LAZY_ROUNDS` one
+    // search that checks as it settles gives the same answer.
+    let found = loop {
+        if out.searches > LAZY_ROUNDS {
+            break graph.search(params.deadline, &mut work, Some(&mut free));
+        }
+        let Some((path, g)) = graph.search(params.deadline, &mut work, None) else {
+            break None;
+        };
+        // The links between a transition and the roadmap, and the retreats, collide most
+        // often: all of them are checked first, then the rest up to the first collision.
+        let link = |&(a, b): &(Vertex, Vertex)| {
+            matches!(a, Vertex::Side { .. }) || matches!(b, Vertex::Side { .. })
+        };
+        let edges: Vec<(Vertex, Vertex)> = path.windows(2).map(|w| (w[0], w[1])).collect();
+        let mut links_free = true;
+        for &(a, b) in edges.iter().filter(|e| link(e)) {
+            links_free &= graph.check(a, b, &mut free);
+        }
+        if links_free
+            && edges
+                .iter()
+                .filter(|e| !link(e))
+                .all(|&(a, b)| graph.check(a, b, &mut free))
+        {
+            break Some((path, g));
+        }
+        out.searches += 1;
+    };
     out.checked = checked;
     out.removed = removed;
     let Some((path, _)) = found else {
@@ -554,20 +645,28 @@ pub(crate) fn runs_cost(runs: &[(u32, Vec<Vec<f64>>)], transition_cost: f64) -> 
         + transition_cost * runs.len().saturating_sub(1) as f64
 }
 
-/// The contact the motion from `a` to `b` happens in; `None` for a change of contact.
-fn motion_contact(graph: &Graph, a: Vertex, b: Vertex) -> Option<u32> {
-    match (a, b) {
-        (Vertex::Side { t, .. }, Vertex::Side { t: u, .. }) if t == u => None,
-        (Vertex::Goal, w) | (w, Vertex::Goal) => graph.contact(w),
-        _ => graph.contact(a).or_else(|| graph.contact(b)),
-    }
-}
-
 /// The path as runs of configurations in one contact each; consecutive runs meet at a
-/// transition configuration.
+/// transition configuration, each side's retreat next to it.
 fn runs(graph: &Graph, path: &[Vertex]) -> Vec<(u32, Vec<Vec<f64>>)> {
     let mut runs: Vec<(u32, Vec<Vec<f64>>)> = Vec::new();
-    for &v in path {
+    for (i, &v) in path.iter().enumerate() {
+        let qs = match v {
+            Vertex::Side { t, s } => {
+                let tr = &graph.roadmap.transitions[t as usize];
+                let across = |j: Option<usize>| {
+                    j.and_then(|j| path.get(j)) == Some(&Vertex::Side { t, s: 1 - s })
+                };
+                let (q, via) = (tr.q.clone(), tr.via[s as usize].clone());
+                if across(Some(i + 1)) {
+                    vec![via, q]
+                } else if across(i.checked_sub(1)) {
+                    vec![q, via]
+                } else {
+                    vec![via]
+                }
+            }
+            _ => vec![graph.q(v).to_vec()],
+        };
         let c = match v {
             Vertex::Goal => match runs.last() {
                 Some((c, _)) => *c,
@@ -577,15 +676,16 @@ fn runs(graph: &Graph, path: &[Vertex]) -> Vec<(u32, Vec<Vec<f64>>)> {
                 .contact(v)
                 .expect("only the goal vertex has no contact"),
         };
-        let q = graph.q(v).to_vec();
-        match runs.last_mut() {
-            Some((rc, qs)) if *rc == c => {
-                if qs.last() != Some(&q) {
-                    qs.push(q);
+        for q in qs {
+            match runs.last_mut() {
+                Some((rc, run)) if *rc == c => {
+                    if run.last() != Some(&q) {
+                        run.push(q);
+                    }
                 }
+                // A change of contact happens at one configuration, the transition's.
+                _ => runs.push((c, vec![q])),
             }
-            // A change of contact happens at one configuration, the transition's.
-            _ => runs.push((c, vec![q])),
         }
     }
     runs

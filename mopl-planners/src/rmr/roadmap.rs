@@ -10,8 +10,10 @@
 //! roadmap is the same bit for bit whatever the number of threads rayon runs.
 
 use mopl_core::collision::CheckScope;
+use mopl_core::robot::{IkGoal, Orientation};
 use mopl_core::space::joint_distance;
 use mopl_core::{Config, Contact, Iso3, Problem, Rng};
+use nalgebra::Translation3;
 use rand::SeedableRng;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -58,16 +60,29 @@ impl Sizes {
     }
 }
 
-/// A transition configuration between two contacts and the roadmap nodes it is joined to in
-/// each.
+/// A transition configuration between two contacts, where it leaves for each, and the roadmap
+/// nodes it is joined to in each.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Transition {
     /// The robot's joints.
     pub q: Vec<f64>,
     /// The two contacts (indices into the roadmap's contacts).
     pub contacts: [u32; 2],
-    /// Per side, the nodes valid in that contact it connects to.
+    /// Per side, the configuration the side's links start from: the retreat from `q` in that
+    /// contact (the empty hand backed off along its approach, or the held object lifted; its
+    /// straight motion from `q` checked by the queries that take it); `q` itself when none
+    /// was found.
+    pub via: [Vec<f64>; 2],
+    /// Per side, the nodes valid in that contact it connects to (from `via`).
     pub links: [Vec<u32>; 2],
+}
+
+impl Transition {
+    /// The joint distance from side 0's retreat to the transition and on to side 1's: what a
+    /// change of contact through it moves.
+    pub fn inner(&self) -> f64 {
+        joint_distance(&self.via[0], &self.q) + joint_distance(&self.q, &self.via[1])
+    }
 }
 
 /// The manipulation roadmap (V, E) of Algorithm `buildRoadmap`.
@@ -79,6 +94,8 @@ pub struct Roadmap {
     pub seed: u64,
     /// Its sizes.
     pub sizes: Sizes,
+    /// How far transitions retreat before their links (m; 0: not at all).
+    pub retreat: f64,
     /// The shared PRM*'s nodes, free of obstacles and of self-collision without the object.
     pub nodes: Vec<Vec<f64>>,
     /// The shared PRM*'s neighbours of every node (symmetric, ascending), joined by motions
@@ -187,8 +204,15 @@ pub fn nearest(nodes: &[Vec<f64>], q: &[f64], k: usize, keep: impl Fn(usize) -> 
 }
 
 impl Roadmap {
-    /// buildRoadmap(N_c, N_i, N_t) for the object of `contacts` in `problem`.
-    pub fn build(problem: &Problem, contacts: &RigidContacts, sizes: Sizes, seed: u64) -> Roadmap {
+    /// buildRoadmap(N_c, N_i, N_t) for the object of `contacts` in `problem`, transitions
+    /// retreating `retreat` metres before they join the roadmap.
+    pub fn build(
+        problem: &Problem,
+        contacts: &RigidContacts,
+        sizes: Sizes,
+        retreat: f64,
+        seed: u64,
+    ) -> Roadmap {
         let robot = &*problem.robot;
         let links = || vec![Iso3::identity(); robot.links().len()];
         // The shared PRM*: nodes free without the object (it is tested per contact below).
@@ -234,6 +258,7 @@ impl Roadmap {
             scene: scene_key(problem, contacts),
             seed,
             sizes,
+            retreat,
             nodes,
             neighbours,
             contacts: sampled,
@@ -292,6 +317,7 @@ impl Roadmap {
         }
         for (t, tr) in self.transitions.iter().enumerate() {
             let whole = tr.q.len() == dof
+                && tr.via.iter().all(|v| v.len() == dof)
                 && tr.contacts.iter().all(|&c| (c as usize) < contacts)
                 && tr.links.iter().flatten().all(|&m| (m as usize) < n);
             if !whole {
@@ -333,9 +359,10 @@ impl Roadmap {
         self.contacts.len() - 1
     }
 
-    /// connectRoadmaps for each pair: up to N_t transition attempts, each success joined to the
-    /// k nearest valid nodes of both contacts. A pair whose first attempts all fail is given up
-    /// (IK's reach hardly depends on the seed). Pair `i`'s draws come from stream `(kind, i)`.
+    /// connectRoadmaps for each pair: up to N_t transition attempts, each success retreating in
+    /// both contacts ([`retreat`]) and joined from there to the k nearest valid nodes of each.
+    /// A pair whose first attempts all fail is given up (IK's reach hardly depends on the
+    /// seed). Pair `i`'s draws come from stream `(kind, i)`.
     pub(crate) fn connect_pairs(
         &self,
         problem: &Problem,
@@ -358,10 +385,16 @@ impl Roadmap {
                 for _ in 0..tries {
                     match contacts.sample_transition(problem, sa, sb, &mut rng, buf) {
                         Some(q) => {
-                            let side =
-                                |c: usize| nearest(&self.nodes, &q, k, |n| self.is_valid(c, n));
+                            let via = [sa, sb].map(|sigma| {
+                                retreat(problem, contacts, sigma, &q, self.retreat, buf)
+                                    .unwrap_or_else(|| q.clone())
+                            });
+                            let side = |s: usize, c: usize| {
+                                nearest(&self.nodes, &via[s], k, |n| self.is_valid(c, n))
+                            };
                             out.push(Transition {
-                                links: [side(a), side(b)],
+                                links: [side(0, a), side(1, b)],
+                                via,
                                 q,
                                 contacts: [a as u32, b as u32],
                             });
@@ -430,6 +463,53 @@ fn symmetric(lists: &[Vec<u32>]) -> Vec<Vec<u32>> {
     }
     out
 }
+
+/// Where the robot at transition `q` retreats to in contact `sigma`, `distance` metres: in a
+/// placement the empty hand backs off along its approach (else straight up), holding the
+/// object it lifts it straight up (else backs off). The first whose inverse kinematics, solved
+/// from `q`, stays near `q` and is valid there and halfway. Links from there to the roadmap
+/// need not sweep the fingers past the object. The straight motion from `q` is checked by
+/// the queries whose paths take it: most are free, and checking them all, so close to the
+/// object, would cost more than the rest of the build.
+fn retreat(
+    problem: &Problem,
+    contacts: &RigidContacts,
+    sigma: &ContactState,
+    q: &[f64],
+    distance: f64,
+    links: &mut [Iso3],
+) -> Option<Vec<f64>> {
+    if distance <= 0.0 {
+        return None;
+    }
+    let ik = problem.robot.ik()?;
+    let tool = problem.robot.tool_pose(q);
+    let back = tool * Translation3::new(0.0, 0.0, -distance);
+    let up = Translation3::new(0.0, 0.0, distance) * tool;
+    let order = if sigma.is_placed() {
+        [back, up]
+    } else {
+        [up, back]
+    };
+    // IK from `q` needs no randomness; a fixed stream keeps the roadmap reproducible.
+    let mut rng = Rng::seed_from_u64(0);
+    order.into_iter().find_map(|target| {
+        let goal = IkGoal {
+            position: target.translation.vector.into(),
+            orientation: Orientation::Fixed(target.rotation),
+        };
+        let r = ik.solve_near(&goal, q, &mut rng)?;
+        let half: Vec<f64> = q.iter().zip(&r).map(|(a, b)| 0.5 * (a + b)).collect();
+        let ok = joint_distance(q, &r) <= RETREAT_REACH * distance / 0.1
+            && contacts.valid(problem, sigma, &r, links)
+            && contacts.valid(problem, sigma, &half, links);
+        ok.then_some(r)
+    })
+}
+
+/// Largest joint distance (rad) a retreat of 0.1 m may take, in proportion: beyond it IK has
+/// swung the arm round, and the straight motion would not follow the hand's line.
+const RETREAT_REACH: f64 = 1.0;
 
 /// Failed transition attempts after which a pair with none is given up.
 const GIVE_UP: usize = 3;
