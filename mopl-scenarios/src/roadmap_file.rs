@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 /// What the envelope's `format` says.
 const FORMAT: &str = "mopl-rmr-roadmap";
 /// The envelope's version this build reads and writes.
-const VERSION: u32 = 1;
+const VERSION: u32 = 2;
 
 #[derive(Serialize)]
 struct Out<'a> {

@@ -244,12 +244,55 @@ impl RigidContacts {
         }
     }
 
+    /// Contact `index` of a stratified sample: even indices are placements, odd ones grasps
+    /// (all placements when no grasp fits); placement j rests on support j mod S with face
+    /// (j div S) mod F, grasp j is of family j mod G; positions, yaw and offsets are uniform.
+    /// Every support, face and family gets its share of the contacts however few are drawn,
+    /// where independent draws leave a small sample without, say, a bottom-up placement in
+    /// the box; the sample stays dense as it grows, so the roadmap's guarantees hold.
+    pub fn sample_stratum(
+        &self,
+        problem: &Problem,
+        index: usize,
+        rng: &mut Rng,
+    ) -> Option<ContactState> {
+        if self.families.is_empty() || index % 2 == 0 {
+            let j = if self.families.is_empty() {
+                index
+            } else {
+                index / 2
+            };
+            let n = self.supports.len();
+            let stratum = (j % n, (j / n) % self.resting.len());
+            self.placement(problem, Some(stratum), rng)
+        } else {
+            Some(self.grasp(Some(index / 2 % self.families.len()), rng))
+        }
+    }
+
     /// A placement on a support chosen uniformly (not by area: a goal region as small as the
     /// box's would otherwise get few placements, and fewer still of each face), uniform on it,
     /// its face and yaw uniform, clear of the obstacles.
     pub fn sample_placement(&self, problem: &Problem, rng: &mut Rng) -> Option<ContactState> {
+        self.placement(problem, None, rng)
+    }
+
+    /// A placement, on the support and face of `stratum` (indices into the sampled supports and
+    /// the resting faces) or on random ones.
+    fn placement(
+        &self,
+        problem: &Problem,
+        stratum: Option<(usize, usize)>,
+        rng: &mut Rng,
+    ) -> Option<ContactState> {
         for _ in 0..TRIES {
-            let support = self.supports[rng.random_range(0..self.supports.len())];
+            let (si, fi) = stratum.unwrap_or_else(|| {
+                (
+                    rng.random_range(0..self.supports.len()),
+                    rng.random_range(0..self.resting.len()),
+                )
+            });
+            let support = self.supports[si];
             let s = &problem.supports[support];
             let within = |rng: &mut Rng, (lo, hi): (f64, f64)| {
                 if hi > lo {
@@ -259,7 +302,7 @@ impl RigidContacts {
                 }
             };
             let (x, y) = (within(rng, s.x), within(rng, s.y));
-            let face = self.resting[rng.random_range(0..self.resting.len())];
+            let face = self.resting[fi];
             let yaw = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
             let rotation = UnitQuaternion::from_axis_angle(&Vec3::z_axis(), yaw) * face;
             let pose = ObjectPose::from_isometry(&Iso3::from_parts(
@@ -279,7 +322,12 @@ impl RigidContacts {
 
     /// A grasp: a family uniformly, its offsets uniformly within the gripper's ranges.
     pub fn sample_grasp(&self, rng: &mut Rng) -> ContactState {
-        let f = self.families[rng.random_range(0..self.families.len())];
+        self.grasp(None, rng)
+    }
+
+    /// A grasp of family `family` (or a random one), its offsets uniform.
+    fn grasp(&self, family: Option<usize>, rng: &mut Rng) -> ContactState {
+        let f = self.families[family.unwrap_or_else(|| rng.random_range(0..self.families.len()))];
         let (lo, hi) = self.gripper.depth;
         let depth = if hi > lo {
             rng.random_range(lo..=hi)

@@ -244,7 +244,10 @@ impl Roadmap {
 
         let sampled: Vec<ContactState> = (0..sizes.contacts as u64)
             .into_par_iter()
-            .map(|i| contacts.sample_contact(problem, &mut stream(seed, Stream::Contact, i)))
+            .map(|i| {
+                let mut rng = stream(seed, Stream::Contact, i);
+                contacts.sample_stratum(problem, i as usize, &mut rng)
+            })
             .collect::<Vec<_>>()
             .into_iter()
             .flatten()
