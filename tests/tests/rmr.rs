@@ -150,10 +150,11 @@ fn stratified_contacts_give_every_support_and_face_its_share() {
     // Two supports (upper, box) × six faces, twice over; as many grasps.
     let mut share = std::collections::BTreeMap::new();
     let mut held = 0;
+    let strata = contacts.strata(&mut Rng::seed_from_u64(99));
     for i in 0..48 {
         let mut rng = Rng::seed_from_u64(i as u64);
         match contacts
-            .sample_stratum(p, i, &mut rng)
+            .sample_stratum(p, &strata, i, &mut rng)
             .expect("a placement")
         {
             ContactState::Placed { pose, support } => {

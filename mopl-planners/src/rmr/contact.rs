@@ -19,6 +19,7 @@ use mopl_core::robot::{IkGoal, Orientation};
 use mopl_core::{Config, Contact, Iso3, ObjectPose, Problem, Rng, Shape, Vec3};
 use nalgebra::{Matrix3, Rotation3, Translation3, UnitQuaternion};
 use rand::RngExt;
+use rand::seq::SliceRandom;
 use serde::{Deserialize, Serialize};
 
 /// A contact state σ of the manipulated object.
@@ -120,6 +121,15 @@ pub struct RigidContacts {
     /// object), computed once: transition sampling asks for them at every attempt.
     tool_link_ids: Vec<usize>,
     held_allowed: Vec<(BodyId, BodyId)>,
+}
+
+/// The orders of a stratified sample of contacts ([`RigidContacts::strata`]): indices into
+/// the sampled supports, the resting faces and the grasp families.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Strata {
+    supports: Vec<usize>,
+    faces: Vec<usize>,
+    families: Vec<usize>,
 }
 
 /// Tries of a rejection sampler before it gives up.
@@ -244,15 +254,32 @@ impl RigidContacts {
         }
     }
 
+    /// The orders in which a stratified sample takes the supports, faces and grasp families:
+    /// shuffled, so that a sample too small for every stratum favours none.
+    pub fn strata(&self, rng: &mut Rng) -> Strata {
+        let shuffled = |n: usize, rng: &mut Rng| {
+            let mut v: Vec<usize> = (0..n).collect();
+            v.shuffle(rng);
+            v
+        };
+        Strata {
+            supports: shuffled(self.supports.len(), rng),
+            faces: shuffled(self.resting.len(), rng),
+            families: shuffled(self.families.len(), rng),
+        }
+    }
+
     /// Contact `index` of a stratified sample: even indices are placements, odd ones grasps
-    /// (all placements when no grasp fits); placement j rests on support j mod S with face
-    /// (j div S) mod F, grasp j is of family j mod G; positions, yaw and offsets are uniform.
-    /// Every support, face and family gets its share of the contacts however few are drawn,
-    /// where independent draws leave a small sample without, say, a bottom-up placement in
-    /// the box; the sample stays dense as it grows, so the roadmap's guarantees hold.
+    /// (all placements when no grasp fits); placement j rests on the (j mod S)-th support of
+    /// `strata` with its ((j div S) mod F)-th face, grasp j is of its (j mod G)-th family;
+    /// positions, yaw and offsets are uniform. Every support, face and family gets its share
+    /// of the contacts however few are drawn, where independent draws leave a small sample
+    /// without, say, a bottom-up placement in the box; the sample stays dense as it grows, so
+    /// the roadmap's guarantees hold.
     pub fn sample_stratum(
         &self,
         problem: &Problem,
+        strata: &Strata,
         index: usize,
         rng: &mut Rng,
     ) -> Option<ContactState> {
@@ -263,10 +290,14 @@ impl RigidContacts {
                 index / 2
             };
             let n = self.supports.len();
-            let stratum = (j % n, (j / n) % self.resting.len());
+            let stratum = (
+                strata.supports[j % n],
+                strata.faces[(j / n) % self.resting.len()],
+            );
             self.placement(problem, Some(stratum), rng)
         } else {
-            Some(self.grasp(Some(index / 2 % self.families.len()), rng))
+            let family = strata.families[index / 2 % self.families.len()];
+            Some(self.grasp(Some(family), rng))
         }
     }
 

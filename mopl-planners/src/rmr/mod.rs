@@ -19,7 +19,7 @@ use std::time::Instant;
 use mopl_core::{Outcome, OutcomeKind, PlanContext, PlanStats, Planner, Problem};
 use serde::Deserialize;
 
-pub use contact::{ContactState, GripperParams, RigidContacts};
+pub use contact::{ContactState, GripperParams, RigidContacts, Strata};
 pub use ptr::{Ptr, PtrParams};
 pub use query::{QueryOutcome, QueryParams};
 pub use roadmap::{Roadmap, Sizes};

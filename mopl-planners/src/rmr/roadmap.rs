@@ -242,11 +242,12 @@ impl Roadmap {
             .collect();
         let neighbours = free_edges(problem, &nodes, &symmetric(&near), &empty);
 
+        let strata = contacts.strata(&mut stream(seed, Stream::Contact, u64::MAX));
         let sampled: Vec<ContactState> = (0..sizes.contacts as u64)
             .into_par_iter()
             .map(|i| {
                 let mut rng = stream(seed, Stream::Contact, i);
-                contacts.sample_stratum(problem, i as usize, &mut rng)
+                contacts.sample_stratum(problem, &strata, i as usize, &mut rng)
             })
             .collect::<Vec<_>>()
             .into_iter()
