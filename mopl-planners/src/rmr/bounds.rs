@@ -1,13 +1,15 @@
 //! RMR*'s search heuristic: lower bounds of the cost to the goal over the roadmap's transitions
 //! alone, collisions ignored. Within a contact any two of its transitions are joined straight
 //! (the joint distance between their retreats there), a change of contact costs C_t plus the
-//! retreats on either side; a vertex's bound is the cheapest
-//! straight way to one of its contact's transitions plus that transition's bound. Admissible
-//! and consistent (the joint distance obeys the triangle inequality and every motion is at
-//! least as long as the straight line).
+//! retreats on either side; a vertex's bound is the cheapest straight way to one of its
+//! contact's transitions plus that transition's bound. Admissible and consistent (the joint
+//! distance obeys the triangle inequality and every motion is at least as long as the straight
+//! line).
 
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
+
+use rayon::prelude::*;
 
 use super::roadmap::Transition;
 
@@ -18,8 +20,85 @@ struct Sides {
     ids: Vec<u32>,
     /// Their configurations, `dof` values each.
     qs: Vec<f64>,
-    /// Their bounds.
+    /// The same by joint: joint j of every side, then joint j + 1. The Dijkstra's relaxation
+    /// measures one side's distance to all others, a loop the compiler vectorises this way.
+    columns: Vec<f64>,
+    /// Their bounds; once built, ascending.
     bound: Vec<f64>,
+}
+
+impl Sides {
+    fn len(&self) -> usize {
+        self.ids.len()
+    }
+
+    fn q(&self, k: usize, dof: usize) -> &[f64] {
+        &self.qs[k * dof..(k + 1) * dof]
+    }
+
+    /// Fills `columns` from `qs`.
+    fn transpose(&mut self, dof: usize) {
+        let n = self.len();
+        self.columns = vec![0.0; n * dof];
+        for k in 0..n {
+            for j in 0..dof {
+                self.columns[j * n + k] = self.qs[k * dof + j];
+            }
+        }
+    }
+
+    /// Squared distances from side `p` to every side, into `out`.
+    fn squared_distances(&self, p: usize, dof: usize, out: &mut Vec<f64>) {
+        let n = self.len();
+        out.clear();
+        out.resize(n, 0.0);
+        for j in 0..dof {
+            let x = self.qs[p * dof + j];
+            for (s, y) in out.iter_mut().zip(&self.columns[j * n..(j + 1) * n]) {
+                *s += (x - y) * (x - y);
+            }
+        }
+    }
+
+    /// Relaxes the contact from `sources` (bound, place), taken in ascending order; empties
+    /// them. The sides improved, as (side, new bound).
+    fn relax(&mut self, sources: &mut Vec<(f64, u32)>, dof: usize) -> Vec<(u32, f64)> {
+        sources.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let mut improved = vec![false; self.len()];
+        let mut squared = Vec::new();
+        for &(v, p) in sources.iter() {
+            // Improved within the contact since.
+            if v > self.bound[p as usize] {
+                continue;
+            }
+            self.squared_distances(p as usize, dof, &mut squared);
+            for (k, (b, &s)) in self.bound.iter_mut().zip(&squared).enumerate() {
+                let limit = *b - v;
+                if limit > 0.0 && s < limit * limit {
+                    *b = v + s.sqrt();
+                    improved[k] = true;
+                }
+            }
+        }
+        sources.clear();
+        (0..self.len())
+            .filter(|&k| improved[k])
+            .map(|k| (self.ids[k], self.bound[k]))
+            .collect()
+    }
+
+    /// Reorders the sides by ascending bound.
+    fn sort(&mut self, dof: usize) {
+        let mut order: Vec<usize> = (0..self.len()).collect();
+        order.sort_by(|&a, &b| self.bound[a].total_cmp(&self.bound[b]).then(a.cmp(&b)));
+        self.ids = order.iter().map(|&k| self.ids[k]).collect();
+        self.bound = order.iter().map(|&k| self.bound[k]).collect();
+        self.qs = order
+            .iter()
+            .flat_map(|&k| self.q(k, dof).to_vec())
+            .collect();
+        self.columns = Vec::new();
+    }
 }
 
 /// The bounds of one query.
@@ -75,47 +154,65 @@ impl Bounds {
                 sides.bound.push(if goal[c] { 0.0 } else { f64::INFINITY });
             }
         }
-        // Per side: was its bound reached by its change of contact (or is it a source)? By the
-        // triangle inequality only such sides can improve their contact's others.
-        let mut switched = vec![true; at.len()];
-        // Bounds are never negative, so their bit patterns order as they do.
-        let mut heap: BinaryHeap<Reverse<(u64, u32)>> = at
-            .iter()
-            .enumerate()
-            .filter(|(_, (c, _))| goal[*c as usize])
-            .map(|(i, _)| Reverse((0f64.to_bits(), i as u32)))
-            .collect();
-        while let Some(Reverse((bits, i))) = heap.pop() {
-            let v = f64::from_bits(bits);
-            let (c, p) = at[i as usize];
-            if v > contacts[c as usize].bound[p as usize] {
-                continue;
+        for (c, sides) in contacts.iter_mut().enumerate() {
+            if !goal[c] {
+                sides.transpose(dof);
             }
-            // The change of contact, from one side's retreat to the other's.
+        }
+        // Dijkstra over the sides, in windows as wide as the cheapest change of contact (Δ-
+        // stepping). Only the sides whose bounds their changes of contact set (the sources)
+        // enter the heap: by the triangle inequality only they can improve their contact's
+        // others. A side improved within its contact passes its bound on through its change
+        // of contact, which costs at least Δ: the sources of a window are all known when it
+        // starts, and its contacts are relaxed in parallel, each by its sources in order.
+        let delta = switch.iter().copied().fold(f64::INFINITY, f64::min);
+        // Bounds are never negative, so their bit patterns order as they do.
+        let mut heap: BinaryHeap<Reverse<(u64, u32)>> = BinaryHeap::new();
+        let across = |i: usize, v: f64, contacts: &mut [Sides], heap: &mut BinaryHeap<_>| {
             let j = i ^ 1;
-            let (cj, pj) = at[j as usize];
+            let (cj, pj) = at[j];
             let other = &mut contacts[cj as usize].bound[pj as usize];
-            let w = v + switch[i as usize / 2];
+            let w = v + switch[i / 2];
             if w < *other {
                 *other = w;
-                switched[j as usize] = true;
-                heap.push(Reverse((w.to_bits(), j)));
+                heap.push(Reverse((w.to_bits(), j as u32)));
             }
-            if goal[c as usize] || !switched[i as usize] {
-                continue;
+        };
+        for i in 0..at.len() {
+            if goal[at[i].0 as usize] {
+                across(i, 0.0, &mut contacts, &mut heap);
             }
-            let Sides { ids, qs, bound } = &mut contacts[c as usize];
-            let q = &qs[p as usize * dof..(p as usize + 1) * dof];
-            for (k, b) in bound.iter_mut().enumerate() {
-                if *b <= v {
-                    continue;
+        }
+        // Per contact, the window's sources (bound, place).
+        let mut window: Vec<Vec<(f64, u32)>> = vec![Vec::new(); contacts.len()];
+        while let Some(&Reverse((first, _))) = heap.peek() {
+            let end = f64::from_bits(first) + delta;
+            while let Some(&Reverse((bits, i))) = heap.peek() {
+                let v = f64::from_bits(bits);
+                // [first, first + Δ), and at least the first when Δ is 0.
+                if v >= end && bits != first {
+                    break;
                 }
-                if let Some(d) = within(q, &qs[k * dof..(k + 1) * dof], *b - v) {
-                    *b = v + d;
-                    let id = ids[k];
-                    switched[id as usize] = false;
-                    heap.push(Reverse(((v + d).to_bits(), id)));
+                heap.pop();
+                let (c, p) = at[i as usize];
+                if !goal[c as usize] && v <= contacts[c as usize].bound[p as usize] {
+                    window[c as usize].push((v, p));
                 }
+            }
+            let improved: Vec<Vec<(u32, f64)>> = contacts
+                .par_iter_mut()
+                .zip(window.par_iter_mut())
+                .filter(|(_, sources)| !sources.is_empty())
+                .map(|(sides, sources)| sides.relax(sources, dof))
+                .collect();
+            for (id, b) in improved.into_iter().flatten() {
+                across(id as usize, b, &mut contacts, &mut heap);
+            }
+        }
+        for sides in &mut contacts {
+            sides.sort(dof);
+            for (k, &id) in sides.ids.iter().enumerate() {
+                at[id as usize].1 = k as u32;
             }
         }
         Bounds {
@@ -139,11 +236,11 @@ impl Bounds {
         let sides = &self.contacts[c];
         let mut best = f64::INFINITY;
         for (k, &b) in sides.bound.iter().enumerate() {
+            // Ascending bounds: none after this one does better.
             if b >= best {
-                continue;
+                break;
             }
-            let qs = &sides.qs[k * self.dof..(k + 1) * self.dof];
-            if let Some(d) = within(q, qs, best - b) {
+            if let Some(d) = within(q, sides.q(k, self.dof), best - b) {
                 best = b + d;
             }
         }

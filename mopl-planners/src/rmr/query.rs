@@ -5,6 +5,7 @@
 //! roadmap's edges, free without the object, only the object's pairs are tested), and the
 //! path's simplification within each contact.
 
+use std::cell::OnceCell;
 use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashSet};
 use std::time::Instant;
@@ -112,10 +113,11 @@ struct Graph<'r> {
     goal_links: Vec<(u32, Vec<u32>)>,
     /// Per contact: is it a placement in the goal region?
     goal_contacts: Vec<bool>,
-    /// The transition sides joined to each (contact, node): those of key c·N + n are
-    /// `side_list[side_start[key]..side_start[key + 1]]`.
-    side_start: Vec<u32>,
-    side_list: Vec<(u32, u8)>,
+    /// Per contact, its transition sides.
+    sides: Vec<Vec<(u32, u8)>>,
+    /// Per contact, the sides joined to each of its nodes, indexed when the search first
+    /// expands a node there (few contacts are).
+    joined: Vec<OnceCell<Joined>>,
     transition_cost: f64,
     /// Edges found colliding, and edges found free (unordered vertex pairs).
     invalid: HashSet<(Vertex, Vertex)>,
@@ -177,12 +179,11 @@ impl Graph<'_> {
                         motion(out, Vertex::Node { c, n: m });
                     }
                 }
-                let key = c as usize * r.len() + n as usize;
-                let (from, to) = (self.side_start[key], self.side_start[key + 1]);
-                {
-                    for &(t, s) in &self.side_list[from as usize..to as usize] {
-                        motion(out, Vertex::Side { t, s });
-                    }
+                let joined = self.joined[c as usize].get_or_init(|| {
+                    Joined::new(r, &self.sides[c as usize], c)
+                });
+                for &(t, s) in joined.at(n) {
+                    motion(out, Vertex::Side { t, s });
                 }
                 if c == self.start_contact && self.start_links.contains(&n) {
                     motion(out, Vertex::Start);
@@ -404,6 +405,45 @@ impl Graph<'_> {
     }
 }
 
+/// The transition sides joined to each node of one contact: node n's are
+/// `list[start[n]..start[n + 1]]`, in the order of the contact's sides.
+struct Joined {
+    start: Vec<u32>,
+    list: Vec<(u32, u8)>,
+}
+
+impl Joined {
+    fn new(roadmap: &Roadmap, sides: &[(u32, u8)], c: u32) -> Joined {
+        let links = |&(t, s): &(u32, u8)| {
+            let tr = &roadmap.transitions[t as usize];
+            debug_assert_eq!(tr.contacts[s as usize], c);
+            &tr.links[s as usize]
+        };
+        let mut start = vec![0u32; roadmap.len() + 1];
+        for side in sides {
+            for &n in links(side) {
+                start[n as usize + 1] += 1;
+            }
+        }
+        for n in 1..start.len() {
+            start[n] += start[n - 1];
+        }
+        let mut fill = start.clone();
+        let mut list = vec![(0, 0); *start.last().unwrap_or(&0) as usize];
+        for side in sides {
+            for &n in links(side) {
+                list[fill[n as usize] as usize] = *side;
+                fill[n as usize] += 1;
+            }
+        }
+        Joined { start, list }
+    }
+
+    fn at(&self, n: u32) -> &[(u32, u8)] {
+        &self.list[self.start[n as usize] as usize..self.start[n as usize + 1] as usize]
+    }
+}
+
 /// A straight motion in one contact, to be checked.
 struct Motion<'a> {
     contact: u32,
@@ -477,28 +517,10 @@ fn search_and_build(
         .iter()
         .map(|sigma| super::in_goal(problem, i, sigma))
         .collect();
-    // The sides joined to each (contact, node), as one array sorted by key (counting sort).
-    let key = |c: u32, n: u32| c as usize * roadmap.len() + n as usize;
-    let mut side_start = vec![0u32; roadmap.contacts.len() * roadmap.len() + 1];
-    for tr in &roadmap.transitions {
-        for s in 0..2 {
-            for &n in &tr.links[s] {
-                side_start[key(tr.contacts[s], n) + 1] += 1;
-            }
-        }
-    }
-    for k in 1..side_start.len() {
-        side_start[k] += side_start[k - 1];
-    }
-    let mut fill = side_start.clone();
-    let mut side_list = vec![(0u32, 0u8); *side_start.last().unwrap_or(&0) as usize];
+    let mut sides = vec![Vec::new(); roadmap.contacts.len()];
     for (t, tr) in roadmap.transitions.iter().enumerate() {
         for s in 0..2 {
-            for &n in &tr.links[s] {
-                let k = key(tr.contacts[s], n);
-                side_list[fill[k] as usize] = (t as u32, s as u8);
-                fill[k] += 1;
-            }
+            sides[tr.contacts[s] as usize].push((t as u32, s as u8));
         }
     }
     let start = problem.start.robot.clone();
@@ -523,8 +545,8 @@ fn search_and_build(
         goal: robot_goal,
         goal_links,
         goal_contacts,
-        side_start,
-        side_list,
+        joined: (0..sides.len()).map(|_| OnceCell::new()).collect(),
+        sides,
         transition_cost: params.transition_cost,
         invalid: HashSet::new(),
         near_invalid: Vec::new(),
