@@ -339,6 +339,47 @@ fn single_grasp_and_regrasp_tasks_are_solved_validated_and_costed() {
 }
 
 #[test]
+fn post_processing_shortens_the_path_and_keeps_its_changes_of_contact() {
+    let b = task(2, 6);
+    let p = &b.problem;
+    let (post, raw) = (
+        planner(6),
+        RmrStar::new(
+            "rmr_star",
+            RmrStarParams {
+                shortcuts: 0,
+                ..planner(6).params().clone()
+            },
+        )
+        .expect("valid parameters"),
+    );
+    let mut roadmap = post.build_roadmap(p, 1).expect("a roadmap");
+    let [short, long] = [&post, &raw].map(|rmr| {
+        let found = rmr.query(p, &mut roadmap, 1, None).expect("a query");
+        let plan = found.trajectory.expect("task 2 solved");
+        mopl_core::validate(p, &plan, &ValidationOptions::default()).expect("a valid plan");
+        let cost = found.cost.expect("a cost");
+        check_cost(&plan, 3.0, cost).expect("the claimed cost");
+        (plan, cost)
+    });
+    let contacts = |plan: &mopl_core::Trajectory| -> Vec<_> {
+        plan.segments.iter().map(|s| s.contact).collect()
+    };
+    assert_eq!(
+        contacts(&short.0),
+        contacts(&long.0),
+        "the same changes of contact"
+    );
+    // The shortcuts cut corners at the retreats and the roadmap's nodes.
+    assert!(
+        short.1 < long.1 - 0.1,
+        "{} is not below {}",
+        short.1,
+        long.1
+    );
+}
+
+#[test]
 fn the_same_seed_gives_the_same_roadmap_and_plan_with_one_and_two_threads() {
     let b = task(1, 4);
     let rmr = planner(4);

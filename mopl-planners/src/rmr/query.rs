@@ -179,9 +179,8 @@ impl Graph<'_> {
                         motion(out, Vertex::Node { c, n: m });
                     }
                 }
-                let joined = self.joined[c as usize].get_or_init(|| {
-                    Joined::new(r, &self.sides[c as usize], c)
-                });
+                let joined = self.joined[c as usize]
+                    .get_or_init(|| Joined::new(r, &self.sides[c as usize], c));
                 for &(t, s) in joined.at(n) {
                     motion(out, Vertex::Side { t, s });
                 }
@@ -771,8 +770,9 @@ pub(crate) fn edge_free(
     }
 }
 
-/// Random shortcuts inside one contact's run: two points of it joined straight when that is
-/// free; the run's ends (transitions, start, goal) stay.
+/// Random shortcuts inside one contact's run: two points drawn along it (by length, so not
+/// only its vertices: a corner at a retreat or a roadmap node is cut too) joined straight when
+/// that is free; the run's ends (transitions, start, goal) stay.
 pub(crate) fn shortcut(
     problem: &Problem,
     contacts: &RigidContacts,
@@ -782,14 +782,55 @@ pub(crate) fn shortcut(
     attempts: usize,
     rng: &mut Rng,
 ) {
+    let mut along = Vec::new();
     for _ in 0..attempts {
         if qs.len() < 3 {
             return;
         }
-        let a = rng.random_range(0..qs.len() - 2);
-        let b = rng.random_range(a + 2..qs.len());
-        if edge_free(problem, contacts, checker, sigma, (&qs[a], &qs[b]), false) {
-            qs.drain(a + 1..b);
+        // The length up to each vertex.
+        along.clear();
+        along.push(0.0);
+        for w in qs.windows(2) {
+            along.push(along[along.len() - 1] + joint_distance(&w[0], &w[1]));
+        }
+        let total = along[along.len() - 1];
+        let (x, y) = (rng.random_range(0.0..=total), rng.random_range(0.0..=total));
+        let (x, y) = (x.min(y), x.max(y));
+        // The segments i and j the points fall on, and the points.
+        let segment = |s: f64| (along.partition_point(|&l| l <= s).max(1) - 1).min(qs.len() - 2);
+        let (i, j) = (segment(x), segment(y));
+        if i == j {
+            continue;
+        }
+        let point = |k: usize, s: f64| -> Vec<f64> {
+            let len = along[k + 1] - along[k];
+            let t = if len > 0.0 {
+                ((s - along[k]) / len).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            qs[k]
+                .iter()
+                .zip(&qs[k + 1])
+                .map(|(a, b)| mopl_core::space::lerp(*a, *b, t))
+                .collect()
+        };
+        let (a, b) = (point(i, x), point(j, y));
+        let before = (along[i + 1] - x) + (along[j] - along[i + 1]) + (y - along[j]);
+        if joint_distance(&a, &b) >= before - 1e-9 {
+            continue;
+        }
+        if edge_free(problem, contacts, checker, sigma, (&a, &b), false) {
+            // a and b lie on free segments, so the parts before a and after b stay free;
+            // a point at a vertex adds none.
+            let mut replace = Vec::with_capacity(2);
+            if a != qs[i] {
+                replace.push(a);
+            }
+            if b != qs[j + 1] {
+                replace.push(b);
+            }
+            qs.splice(i + 1..=j, replace);
         }
     }
 }
