@@ -15,6 +15,9 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 ns=${NS:-$(seq -s ' ' 1 25)}
 runs=${RUNS:-30}
+# PTR's costs spread widely (its standard error at 30 runs is about 3 on the regrasp tasks)
+# and a run takes a fraction of a second: more runs make Table II's ratios worth reading.
+ptr_runs=${PTR_RUNS:-200}
 timeout=${TIMEOUT:-120}
 out=target/benchmarks/rmr
 rm -rf "$out"
@@ -30,9 +33,10 @@ mopl=target/release/mopl
 rmr='planner: (kind: "rmr_star", params: (n: 25, transition_cost: 3.0, placements: ["upper", "box"])),'
 largest=${ns##* }
 
-# variant DIR SED-SCRIPT: the seven tasks edited by SED-SCRIPT, benched into DIR.
+# variant DIR SED-SCRIPT CHECK [RUNS]: the seven tasks edited by SED-SCRIPT (CHECK: a string the
+# edit leaves), benched into DIR.
 variant() {
-    local dir=$out/$1 edit=$2
+    local dir=$out/$1 edit=$2 runs=${4:-$runs}
     mkdir -p "$dir"
     for k in 1 2 3 4 5 6 7; do
         local scene=$dir/rmr_cube_$k.ron
@@ -49,15 +53,15 @@ done
 variant rmr_raw "s/n: 25,/n: $largest, shortcuts: 0,/" "shortcuts: 0"
 ptr='planner: (kind: "ptr", params: (transition_cost: 3.0, placements: ["upper", "box"])),'
 ptr_raw='planner: (kind: "ptr", params: (transition_cost: 3.0, shortcuts: 0, placements: ["upper", "box"])),'
-variant ptr "s|${rmr//\[/\\[}|$ptr|" 'kind: "ptr"'
-variant ptr_raw "s|${rmr//\[/\\[}|$ptr_raw|" 'shortcuts: 0'
+variant ptr "s|${rmr//\[/\\[}|$ptr|" 'kind: "ptr"' "$ptr_runs"
+variant ptr_raw "s|${rmr//\[/\\[}|$ptr_raw|" 'shortcuts: 0' "$ptr_runs"
 
 section=$out/section.md
 {
     echo "<!-- rmr: begin (scripts/rmr_sweep.sh writes this section) -->"
     echo "## RMR* and PTR: the RMR* paper's Section VI"
     echo
-    echo "Made by \`NS=\"$ns\" RUNS=$runs scripts/rmr_sweep.sh\` at commit $commit, timeout $timeout s per run."
+    echo "Made by \`NS=\"$ns\" RUNS=$runs PTR_RUNS=$ptr_runs scripts/rmr_sweep.sh\` at commit $commit, timeout $timeout s per run."
     echo
     "$mopl" report rmr "$out" --figures docs
     echo "<!-- rmr: end -->"

@@ -173,9 +173,12 @@ pub fn rmr(dir: &Path, figures: &Path) -> Result<String, Failure> {
         ("RMR*", row(&dir.join("rmr_raw"))?),
         ("RMR* post-p.", largest.clone()),
     ];
+    let most = |cells: &[Option<Cell>]| cells.iter().flatten().fold(0.0f64, |m, c| m.max(c.runs));
     let _ = writeln!(
         s,
-        "\n**Table II**: mean cost [standard error of the mean], RMR* at n = {n_max}; the paper's figures for comparison (its scene, not ours)\n"
+        "\n**Table II**: mean cost [standard error of the mean], RMR* at n = {n_max} ({} runs per task), PTR {} runs per task; the paper's figures for comparison (its scene, not ours)\n",
+        most(&ours[3].1),
+        most(&ours[1].1),
     );
     table_head(&mut s, "");
     for (label, cells) in &ours {
