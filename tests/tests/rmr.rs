@@ -289,6 +289,43 @@ fn lazy_checking_removes_only_colliding_edges_and_keeps_a_valid_path() {
     }
 }
 
+#[test]
+fn searches_that_check_links_as_they_settle_find_the_lazy_rounds_cheapest_path() {
+    // Without post-processing the cost is the search's: every round returns the cheapest path
+    // over the edges not known to collide, so checking links from the first search on (0 lazy
+    // rounds) or never ends at the same cost, with fewer searches or fewer checks.
+    let b = task(2, 6);
+    let p = &b.problem;
+    let with = |lazy_rounds: u64| {
+        RmrStar::new(
+            "rmr_star",
+            RmrStarParams {
+                shortcuts: 0,
+                lazy_rounds,
+                ..planner(6).params().clone()
+            },
+        )
+        .expect("valid parameters")
+    };
+    let mut roadmap = with(0).build_roadmap(p, 1).expect("a roadmap");
+    let [settling, lazy] = [0, 1000].map(|rounds| {
+        let found = with(rounds)
+            .query(p, &mut roadmap, 1, None)
+            .expect("a query");
+        let plan = found.trajectory.as_ref().expect("task 2 solved");
+        mopl_core::validate(p, plan, &ValidationOptions::default()).expect("a valid plan");
+        found
+    });
+    let (a, b) = (settling.cost.expect("a cost"), lazy.cost.expect("a cost"));
+    assert!((a - b).abs() < 1e-9, "settling {a}, lazy {b}");
+    assert!(
+        lazy.searches > 1,
+        "the lazy rounds dropped edges (else this shows nothing)"
+    );
+    assert!(settling.searches < lazy.searches);
+    assert!(settling.checked > lazy.checked);
+}
+
 /// The least clearance along a removed edge's straight motion, sampled finely.
 fn least_clearance(
     p: &mopl_core::Problem,

@@ -231,29 +231,36 @@ impl Bounds {
     }
 
     /// The bound at `q` in contact `c`: the cheapest straight way to one of its transitions plus
-    /// that transition's bound (infinite when none leads to the goal).
-    pub(crate) fn at(&self, c: usize, q: &[f64]) -> f64 {
+    /// that transition's bound (infinite when none leads to the goal). `above`: a value known
+    /// to exceed it (a neighbour's bound plus the distance to it, the bounds being consistent),
+    /// or infinity; it only prunes, the answer is the same.
+    pub(crate) fn at(&self, c: usize, q: &[f64], above: f64) -> f64 {
         let sides = &self.contacts[c];
-        let mut best = f64::INFINITY;
+        let mut best = above;
+        let mut found = false;
         for (k, &b) in sides.bound.iter().enumerate() {
             // Ascending bounds: none after this one does better.
             if b >= best {
                 break;
             }
             if let Some(d) = within(q, sides.q(k, self.dof), best - b) {
-                best = b + d;
+                (best, found) = (b + d, true);
             }
         }
-        best
+        if found || above == f64::INFINITY {
+            best
+        } else {
+            self.at(c, q, f64::INFINITY)
+        }
     }
 
     /// [`Bounds::at`] of node `n` (at `q`) in contact `c`, cached.
-    pub(crate) fn node(&mut self, c: usize, n: usize, q: &[f64]) -> f64 {
+    pub(crate) fn node(&mut self, c: usize, n: usize, q: &[f64], above: f64) -> f64 {
         if self.cache[c].is_empty() {
             self.cache[c] = vec![f64::NAN; self.nodes];
         }
         if self.cache[c][n].is_nan() {
-            self.cache[c][n] = self.at(c, q);
+            self.cache[c][n] = self.at(c, q, above);
         }
         self.cache[c][n]
     }

@@ -46,6 +46,9 @@ pub struct RmrStarParams {
     /// (m): the empty hand backs off along its approach, the held object is lifted. 0: links
     /// start at the transition itself, as in the paper.
     pub retreat: f64,
+    /// Lazy searches a query runs (each checks only the path it finds) before its searches
+    /// also check the links and retreats as they settle them.
+    pub lazy_rounds: u64,
     /// A roadmap file (written by `mopl roadmap`, relative to the scenario file) to query
     /// instead of building a roadmap per run. The scenario loader reads it.
     pub roadmap: Option<String>,
@@ -61,6 +64,7 @@ impl Default for RmrStarParams {
             gripper: GripperParams::default(),
             placements: Vec::new(),
             retreat: 0.1,
+            lazy_rounds: 32,
             roadmap: None,
         }
     }
@@ -141,6 +145,17 @@ impl RmrStar {
         ))
     }
 
+    fn query_params(&self, seed: u64, deadline: Option<Instant>) -> QueryParams {
+        QueryParams {
+            transition_cost: self.params.transition_cost,
+            shortcuts: self.params.shortcuts,
+            lazy_rounds: self.params.lazy_rounds,
+            seed,
+            deadline,
+            label: self.name.clone(),
+        }
+    }
+
     /// One query of a roadmap built (or loaded) for `problem`.
     pub fn query(
         &self,
@@ -154,13 +169,7 @@ impl RmrStar {
             problem,
             &contacts,
             roadmap,
-            &QueryParams {
-                transition_cost: self.params.transition_cost,
-                shortcuts: self.params.shortcuts,
-                seed,
-                deadline,
-                label: self.name.clone(),
-            },
+            &self.query_params(seed, deadline),
         )
     }
 }
@@ -233,13 +242,7 @@ impl Planner for RmrStar {
             problem,
             &contacts,
             &mut roadmap,
-            &QueryParams {
-                transition_cost: self.params.transition_cost,
-                shortcuts: self.params.shortcuts,
-                seed: ctx.seed,
-                deadline,
-                label: self.name.clone(),
-            },
+            &self.query_params(ctx.seed, deadline),
         );
         stats.query_s = q0.elapsed().as_secs_f64();
         stats.total_s = started.elapsed().as_secs_f64();

@@ -65,6 +65,8 @@ pub struct QueryParams {
     pub transition_cost: f64,
     /// Random shortcut attempts per contact of the path (0: no post-processing).
     pub shortcuts: usize,
+    /// Lazy searches before the searches also check links and retreats as they settle them.
+    pub lazy_rounds: u64,
     /// The run's seed (for the docking transitions and the shortcuts).
     pub seed: u64,
     /// When to stop.
@@ -249,7 +251,8 @@ impl Graph<'_> {
     /// ([`Bounds`]): every change of contact and the straight motions between them,
     /// collisions ignored. Infinite where the transitions lead to no goal placement, so the
     /// search never goes there.
-    fn heuristic(&self, v: Vertex, h: &mut Bounds) -> f64 {
+    /// `above`: a value known to exceed the bound at `v`, which only speeds it up.
+    fn heuristic(&self, v: Vertex, h: &mut Bounds, above: f64) -> f64 {
         let q = self.q(v);
         let Some(c) = self.contact(v) else {
             return 0.0;
@@ -259,16 +262,18 @@ impl Graph<'_> {
         }
         match v {
             Vertex::Side { t, s } => h.side(t, s),
-            Vertex::Node { n, .. } => h.node(c as usize, n as usize, q),
-            _ => h.at(c as usize, q),
+            Vertex::Node { n, .. } => h.node(c as usize, n as usize, q, above),
+            _ => h.at(c as usize, q, above),
         }
     }
 
     /// A* from the start to the cheapest terminal vertex over the edges not known to collide.
     /// Without `free` it checks none: the lazy search of the paper, whose caller checks the
-    /// path found. With it, an edge is checked when the search would settle the vertex it
-    /// leads to, and dropped there if it collides: one search then returns the cheapest path
-    /// over free edges, at the price of checking the edge to every vertex it settles.
+    /// path found. With it, a link or retreat ([`is_link`]) is checked when the search would
+    /// settle the vertex it leads to, and dropped there if it collides: the path returned then
+    /// has free links, at the price of checking the link to every side it settles. Shared
+    /// roadmap edges, which seldom collide (only the object is left to test on them), stay
+    /// for the caller to check.
     fn search(
         &mut self,
         deadline: Option<Instant>,
@@ -282,11 +287,16 @@ impl Graph<'_> {
             w.parent.resize(n, Vertex::Start);
             w.seen.resize(n, 0);
             w.reached.resize(n, 0);
+            w.learned.resize(n, 0.0);
         }
+        w.settled.clear();
         let stamp = w.stamp;
         let mut heap = BinaryHeap::new();
         let mut out = Vec::new();
-        let h0 = self.heuristic(Vertex::Start, &mut w.h);
+        let start = self.index(Vertex::Start);
+        let h0 = self
+            .heuristic(Vertex::Start, &mut w.h, f64::INFINITY)
+            .max(w.learned[start]);
         heap.push(Entry {
             cost: h0,
             g: 0.0,
@@ -294,7 +304,13 @@ impl Graph<'_> {
             parent: Vertex::Start,
         });
         let mut pops = 0u64;
-        while let Some(Entry { g, v, parent, .. }) = heap.pop() {
+        while let Some(Entry {
+            cost: f,
+            g,
+            v,
+            parent,
+        }) = heap.pop()
+        {
             let vi = self.index(v);
             if w.seen[vi] == stamp {
                 continue;
@@ -305,12 +321,19 @@ impl Graph<'_> {
             }
             if let Some(free) = free.as_deref_mut()
                 && v != parent
+                && is_link(parent, v)
                 && !self.check(parent, v, free)
             {
                 continue;
             }
             (w.parent[vi], w.seen[vi]) = (parent, stamp);
+            w.settled.push((vi as u32, g));
             if self.terminal(v) {
+                if free.is_none() {
+                    for &(i, gi) in &w.settled {
+                        w.learned[i as usize] = w.learned[i as usize].max(g - gi);
+                    }
+                }
                 let mut path = vec![v];
                 let mut at = v;
                 while at != Vertex::Start {
@@ -321,6 +344,9 @@ impl Graph<'_> {
                 return Some((path, g));
             }
             self.edges(v, &mut out);
+            // v's bound plus an edge's length exceeds the bound at its end (consistency),
+            // widened for rounding.
+            let hv = f - g;
             for &(u, c) in &out {
                 let ui = self.index(u);
                 // Pushed only when better than the best way to it so far (checking on settling,
@@ -329,7 +355,8 @@ impl Graph<'_> {
                     && (free.is_some() || w.reached[ui] != stamp || g + c < w.g[ui]);
                 if better {
                     (w.reached[ui], w.g[ui]) = (stamp, g + c);
-                    let f = g + c + self.heuristic(u, &mut w.h);
+                    let above = (hv + c) * (1.0 + 1e-9) + 1e-9;
+                    let f = g + c + self.heuristic(u, &mut w.h, above).max(w.learned[ui]);
                     heap.push(Entry {
                         cost: f,
                         g: g + c,
@@ -443,6 +470,12 @@ impl Joined {
     }
 }
 
+/// Is the edge from `a` to `b` a link between a transition and a roadmap, or a change of
+/// contact (whose retreats are checked with it)? These are the edges that mostly collide.
+fn is_link(a: Vertex, b: Vertex) -> bool {
+    matches!(a, Vertex::Side { .. }) || matches!(b, Vertex::Side { .. })
+}
+
 /// A straight motion in one contact, to be checked.
 struct Motion<'a> {
     contact: u32,
@@ -451,9 +484,6 @@ struct Motion<'a> {
     /// An edge of the shared roadmap: free without the object.
     shared: bool,
 }
-
-/// Lazy searches of a query before it turns to checking as it searches.
-const LAZY_ROUNDS: u64 = 32;
 
 /// The search's arrays, kept over one query's searches.
 struct Work {
@@ -465,6 +495,14 @@ struct Work {
     g: Vec<f64>,
     stamp: u32,
     h: Bounds,
+    /// Per vertex, what earlier searches taught of its cost to the goal (Adaptive A*, Koenig
+    /// and Likhachev 2005): a search that reached the goal at cost C settled each vertex at
+    /// some g, and C − g bounds its cost to the goal from below in every later search, since
+    /// removing edges only makes paths dearer. Consistent like the bounds, and tighter along
+    /// the paths the earlier searches tried.
+    learned: Vec<f64>,
+    /// The vertices the current search settled, with their costs from the start.
+    settled: Vec<(u32, f64)>,
 }
 
 /// Runs one query on `roadmap`, which it extends by the start's contact and transitions for the
@@ -565,6 +603,8 @@ fn search_and_build(
         g: Vec::new(),
         stamp: 0,
         h: bounds,
+        learned: Vec::new(),
+        settled: Vec::new(),
     };
     let mut out = QueryOutcome::default();
     let mut checker = Checker::new(problem);
@@ -593,20 +633,22 @@ fn search_and_build(
     };
     // Search, check the path found, drop the edges that collide, search again: each round
     // drops one, so it ends, with the cheapest path over free edges. Where many collide (a
-    // small roadmap, a goal out of reach) the rounds could run long: after `LAZY_ROUNDS` one
-    // search that checks as it settles gives the same answer.
+    // small roadmap, a goal out of reach) the rounds could run long: after `lazy_rounds` the
+    // searches check the links and retreats as they settle (the edges that mostly collide),
+    // so that each of the rounds left drops at least a shared roadmap edge.
     let found = loop {
-        if out.searches > LAZY_ROUNDS {
-            break graph.search(params.deadline, &mut work, Some(&mut free));
-        }
-        let Some((path, g)) = graph.search(params.deadline, &mut work, None) else {
+        let settle = out.searches > params.lazy_rounds;
+        let found = if settle {
+            graph.search(params.deadline, &mut work, Some(&mut free))
+        } else {
+            graph.search(params.deadline, &mut work, None)
+        };
+        let Some((path, g)) = found else {
             break None;
         };
         // The links between a transition and the roadmap, and the retreats, collide most
         // often: all of them are checked first, then the rest up to the first collision.
-        let link = |&(a, b): &(Vertex, Vertex)| {
-            matches!(a, Vertex::Side { .. }) || matches!(b, Vertex::Side { .. })
-        };
+        let link = |&(a, b): &(Vertex, Vertex)| is_link(a, b);
         let edges: Vec<(Vertex, Vertex)> = path.windows(2).map(|w| (w[0], w[1])).collect();
         let mut links_free = true;
         for &(a, b) in edges.iter().filter(|e| link(e)) {
@@ -770,6 +812,11 @@ pub(crate) fn edge_free(
     }
 }
 
+/// The least shortening a shortcut must bring to be worth its collision check: smaller ones
+/// add up to little (below 0.5 % of the cost on the regrasp tasks) and would take most of the
+/// post-processing's checks.
+const MIN_GAIN: f64 = 0.01;
+
 /// Random shortcuts inside one contact's run: two points drawn along it (by length, so not
 /// only its vertices: a corner at a retreat or a roadmap node is cut too) joined straight when
 /// that is free; the run's ends (transitions, start, goal) stay.
@@ -817,7 +864,7 @@ pub(crate) fn shortcut(
         };
         let (a, b) = (point(i, x), point(j, y));
         let before = (along[i + 1] - x) + (along[j] - along[i + 1]) + (y - along[j]);
-        if joint_distance(&a, &b) >= before - 1e-9 {
+        if joint_distance(&a, &b) > before - MIN_GAIN {
             continue;
         }
         if edge_free(problem, contacts, checker, sigma, (&a, &b), false) {
