@@ -1,4 +1,5 @@
-//! Summary statistics of benchmark figures: mean, sample standard deviation, median, min, max.
+//! Summary statistics of benchmark figures: mean, sample standard deviation, median and
+//! quartiles, min, max.
 
 use serde::Serialize;
 
@@ -11,6 +12,11 @@ pub struct Summary {
     pub std: f64,
     /// Middle value; the mean of the two middle values for an even count.
     pub median: f64,
+    /// First quartile, interpolated linearly between the sorted values (the median is the
+    /// same rule's second), for box plots.
+    pub q1: f64,
+    /// Third quartile, likewise.
+    pub q3: f64,
     /// Smallest value.
     pub min: f64,
     /// Largest value.
@@ -27,6 +33,8 @@ impl Summary {
                 mean: 0.0,
                 std: 0.0,
                 median: 0.0,
+                q1: 0.0,
+                q3: 0.0,
                 min: 0.0,
                 max: 0.0,
             };
@@ -45,10 +53,21 @@ impl Summary {
         } else {
             0.5 * (sorted[n / 2 - 1] + sorted[n / 2])
         };
+        // The value at fraction p of the way from the first sorted value to the last.
+        let quantile = |p: f64| {
+            let at = p * (n - 1) as f64;
+            let (i, t) = (at.floor() as usize, at.fract());
+            match sorted.get(i + 1) {
+                Some(next) => sorted[i] + t * (next - sorted[i]),
+                None => sorted[i],
+            }
+        };
         Summary {
             mean,
             std,
             median,
+            q1: quantile(0.25),
+            q3: quantile(0.75),
             min: sorted[0],
             max: sorted[n - 1],
         }
@@ -94,6 +113,18 @@ mod tests {
         assert_eq!(s.mean, 2.5);
         // Sample std of 1, 2, 3, 4 is sqrt(5/3).
         assert!((s.std - (5.0_f64 / 3.0).sqrt()).abs() < 1e-12);
+    }
+
+    #[test]
+    fn quartiles_interpolate_between_sorted_values() {
+        // Positions 0.25 · 4 = 1 and 0.75 · 4 = 3 of 1, 2, 3, 4, 5: exactly 2 and 4.
+        let s = Summary::of(&[5.0, 3.0, 1.0, 4.0, 2.0]);
+        assert_eq!((s.q1, s.median, s.q3), (2.0, 3.0, 4.0));
+        // Positions 0.75 and 2.25 of 10, 20, 30, 40.
+        let s = Summary::of(&[40.0, 10.0, 30.0, 20.0]);
+        assert_eq!((s.q1, s.median, s.q3), (17.5, 25.0, 32.5));
+        let s = Summary::of(&[7.0]);
+        assert_eq!((s.q1, s.q3), (7.0, 7.0));
     }
 
     #[test]
