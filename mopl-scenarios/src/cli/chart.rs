@@ -22,7 +22,7 @@ const ROW: f64 = 18.0;
 /// The plot keeps at least this height however many legend rows there are (px).
 const MIN_PLOT_H: f64 = 120.0;
 const GRID: &str = "#e3e3e3";
-const INK: &str = "#333333";
+pub(super) const INK: &str = "#333333";
 const MARKER_R: f64 = 3.0;
 /// Up to this many distinct x values get a tick each; more get "nice" ticks.
 const MAX_DATA_TICKS: usize = 12;
@@ -76,30 +76,30 @@ pub struct Chart {
 
 /// A labelled tick, at a position in axis units (the decimal exponent on a log axis).
 #[derive(Debug)]
-struct Tick {
-    at: f64,
-    label: String,
+pub(super) struct Tick {
+    pub(super) at: f64,
+    pub(super) label: String,
 }
 
 /// One axis: its range and ticks in axis units (values, or decimal exponents when `log`).
 #[derive(Debug)]
-struct Scale {
+pub(super) struct Scale {
     lo: f64,
     hi: f64,
     log: bool,
-    ticks: Vec<Tick>,
+    pub(super) ticks: Vec<Tick>,
     /// Unlabelled short ticks: 2 … 9 × 10^k on a log axis.
     minor: Vec<f64>,
 }
 
 impl Scale {
     /// Where axis position `at` falls, 0 at `lo` and 1 at `hi`.
-    fn frac_at(&self, at: f64) -> f64 {
+    pub(super) fn frac_at(&self, at: f64) -> f64 {
         (at - self.lo) / (self.hi - self.lo)
     }
 
     /// Where value `v` falls, 0 at `lo` and 1 at `hi`.
-    fn frac(&self, v: f64) -> f64 {
+    pub(super) fn frac(&self, v: f64) -> f64 {
         self.frac_at(if self.log { v.log10() } else { v })
     }
 }
@@ -123,7 +123,7 @@ impl Plot {
 }
 
 /// A pixel coordinate safe to print: clamped, and 0 rather than NaN on a degenerate scale.
-fn px(c: f64) -> f64 {
+pub(super) fn px(c: f64) -> f64 {
     if c.is_nan() {
         0.0
     } else {
@@ -133,7 +133,7 @@ fn px(c: f64) -> f64 {
 
 /// Text for XML content and attribute values. Control characters other than tab and newlines
 /// are dropped: XML 1.0 has no way to write them, and one would make the whole file invalid.
-fn escape(s: &str) -> String {
+pub(super) fn escape(s: &str) -> String {
     let mut out = String::with_capacity(s.len());
     for c in s.chars() {
         match c {
@@ -272,7 +272,7 @@ fn band(v: f64) -> (f64, f64) {
 }
 
 /// A linear axis fitted to finite `values`; 0..1 without any.
-fn auto_linear(values: impl Iterator<Item = f64>) -> Scale {
+pub(super) fn auto_linear(values: impl Iterator<Item = f64>) -> Scale {
     match min_max(values) {
         None => linear(0.0, 1.0, true),
         // All equal, or equal but for rounding: ticks that fine would read the same.
@@ -648,7 +648,7 @@ fn dash(axis: Axis) -> &'static str {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     fn series(label: &str, points: &[(f64, f64)], axis: Axis) -> Series {
@@ -690,7 +690,7 @@ mod tests {
 
     /// A minimal well-formedness check: every element is closed in order, every `&` starts an
     /// entity, and attribute values are quoted evenly.
-    fn assert_balanced(svg: &str) {
+    pub(crate) fn assert_balanced(svg: &str) {
         let mut open: Vec<&str> = Vec::new();
         let mut rest = svg;
         while let Some(i) = rest.find('<') {

@@ -3,6 +3,7 @@
 
 pub mod bench;
 pub mod benchmarks;
+pub mod boxplot;
 pub mod chart;
 pub mod commands;
 pub mod footprint;

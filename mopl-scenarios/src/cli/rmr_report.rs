@@ -1,7 +1,8 @@
 //! `mopl report rmr`: the RMR* paper's Section VI from the `mopl bench --json` reports that
 //! `scripts/rmr_sweep.sh` writes — success rate, cost and its spread, roadmap and query times
-//! against the size step n for every cube task (the paper's Figs. 4, 5 and 7), and Table II
-//! (RMR* against PTR, with and without post-processing).
+//! against the size step n for every cube task (the paper's Figs. 4, 5 and 7), Table II
+//! (RMR* against PTR, with and without post-processing), and box plots of the costs (Figs. 6
+//! and 8).
 //!
 //! The directory holds `n<N>/` per size step and `rmr_raw/`, `ptr/` and `ptr_raw/`, each with
 //! `rmr_cube_<k>.json` per task; missing ones are left out.
@@ -10,6 +11,7 @@ use std::fmt::Write;
 use std::path::Path;
 
 use super::benchmarks::Report;
+use super::boxplot::{self, BoxChart, BoxSeries, Five};
 use super::chart::{Axis, Chart, Series, render};
 use super::commands::Failure;
 
@@ -36,6 +38,8 @@ struct Cell {
     roadmap_s: f64,
     query_s: f64,
     query_max_s: f64,
+    /// The cost's distribution over the solved runs (reports without quartiles have none).
+    cost_box: Option<Five>,
 }
 
 fn cell(path: &Path) -> Result<Option<Cell>, Failure> {
@@ -53,6 +57,16 @@ fn cell(path: &Path) -> Result<Option<Cell>, Failure> {
         roadmap_s: stat("roadmap_s/mean")?,
         query_s: stat("query_s/mean")?,
         query_max_s: stat("query_s/max")?,
+        cost_box: (|| {
+            Some(Five {
+                min: stat("cost/min").ok()?,
+                q1: stat("cost/q1").ok()?,
+                median: stat("cost/median").ok()?,
+                q3: stat("cost/q3").ok()?,
+                max: stat("cost/max").ok()?,
+            })
+        })()
+        .filter(|_| solved > 0.0),
     }))
 }
 
@@ -283,6 +297,60 @@ pub fn rmr(dir: &Path, figures: &Path) -> Result<String, Failure> {
         chart.x_label = "size step n (N_c = 10n, N_i = 100n, N_t = n)".into();
         let path = figures.join(file);
         std::fs::write(&path, render(&chart))
+            .map_err(|e| format!("{}: cannot write the chart: {e}", path.display()))?;
+        let _ = writeln!(s, "![{}]({})\n", chart.title, path.display());
+    }
+
+    // The box plots: PTR against RMR* per task, both without post-processing and over RMR*'s
+    // mean (Fig. 8); the hardest task's cost per size step (Fig. 6).
+    let normalised = |cells: &[Option<Cell>]| -> Vec<Option<Five>> {
+        cells
+            .iter()
+            .zip(&ours[2].1)
+            .map(|(c, r)| Some(c.as_ref()?.cost_box?.scaled(r.as_ref()?.cost)))
+            .collect()
+    };
+    let task7: Vec<Option<Five>> = sweep.iter().map(|(_, c)| c[TASKS - 1]?.cost_box).collect();
+    let boxes = [
+        (
+            "rmr_boxes.svg",
+            BoxChart {
+                title: "PTR and RMR* without post-processing (the paper's Fig. 8)".into(),
+                x_label: "task".into(),
+                y_label: format!("cost / RMR*'s mean cost (n = {n_max})"),
+                groups: (1..=TASKS).map(|k| k.to_string()).collect(),
+                series: vec![
+                    BoxSeries {
+                        label: "PTR".into(),
+                        colour: COLOURS[3],
+                        boxes: normalised(&ours[0].1),
+                    },
+                    BoxSeries {
+                        label: "RMR*".into(),
+                        colour: COLOURS[0],
+                        boxes: normalised(&ours[2].1),
+                    },
+                ],
+            },
+        ),
+        (
+            "rmr_task7.svg",
+            BoxChart {
+                title: "RMR*: cost of task 7, post-processed (the paper's Fig. 6)".into(),
+                x_label: "size step n (N_c = 10n, N_i = 100n, N_t = n)".into(),
+                y_label: "cost".into(),
+                groups: sweep.iter().map(|(n, _)| n.to_string()).collect(),
+                series: vec![BoxSeries {
+                    label: "RMR*, task 7".into(),
+                    colour: COLOURS[6],
+                    boxes: task7,
+                }],
+            },
+        ),
+    ];
+    for (file, chart) in boxes {
+        let path = figures.join(file);
+        std::fs::write(&path, boxplot::render(&chart))
             .map_err(|e| format!("{}: cannot write the chart: {e}", path.display()))?;
         let _ = writeln!(s, "![{}]({})\n", chart.title, path.display());
     }
