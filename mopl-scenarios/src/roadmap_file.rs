@@ -20,8 +20,8 @@ struct Out<'a> {
     roadmap: &'a Roadmap,
 }
 
-/// The envelope read in two steps, so that a file of another format or version is named as
-/// such rather than as a missing field.
+/// The envelope's head: read alone only when the whole does not parse, so that a file of
+/// another format or version is named as such rather than as a missing field.
 #[derive(Deserialize)]
 struct Head {
     format: String,
@@ -30,6 +30,8 @@ struct Head {
 
 #[derive(Deserialize)]
 struct In {
+    format: String,
+    version: u32,
     roadmap: Roadmap,
 }
 
@@ -64,23 +66,35 @@ pub fn read_roadmap(path: &Path) -> Result<Roadmap, String> {
             e.column()
         )
     };
-    let head: Head = serde_json::from_str(&text).map_err(at)?;
-    if head.format != FORMAT {
-        return Err(format!(
-            "{}: `format` is `{}`, not `{FORMAT}`: not a roadmap file",
-            path.display(),
-            head.format
-        ));
+    let check = |format: &str, version: u32| {
+        if format != FORMAT {
+            return Err(format!(
+                "{}: `format` is `{format}`, not `{FORMAT}`: not a roadmap file",
+                path.display(),
+            ));
+        }
+        if version != VERSION {
+            return Err(format!(
+                "{}: roadmap file version {version}; this mopl reads version {VERSION} (build the roadmap again)",
+                path.display(),
+            ));
+        }
+        Ok(())
+    };
+    // One parse of the whole (the files run to tens of MB); the head again only to explain a
+    // failure.
+    match serde_json::from_str::<In>(&text) {
+        Ok(full) => {
+            check(&full.format, full.version)?;
+            Ok(full.roadmap)
+        }
+        Err(e) => {
+            if let Ok(head) = serde_json::from_str::<Head>(&text) {
+                check(&head.format, head.version)?;
+            }
+            Err(at(e))
+        }
     }
-    if head.version != VERSION {
-        return Err(format!(
-            "{}: roadmap file version {}; this mopl reads version {VERSION} (build the roadmap again)",
-            path.display(),
-            head.version
-        ));
-    }
-    let full: In = serde_json::from_str(&text).map_err(at)?;
-    Ok(full.roadmap)
 }
 
 #[cfg(test)]
@@ -116,5 +130,39 @@ mod tests {
         let bits =
             |r: &Roadmap| -> Vec<u64> { r.nodes.iter().flatten().map(|v| v.to_bits()).collect() };
         assert_eq!(bits(&back), bits(&roadmap));
+    }
+
+    #[test]
+    fn a_file_that_is_not_this_roadmap_format_says_what_it_is() {
+        let dir = std::env::temp_dir();
+        let case = |name: &str, text: &str| {
+            let path = dir.join(format!("mopl-roadmap-{}-{name}.json", std::process::id()));
+            std::fs::write(&path, text).expect("written");
+            let e = read_roadmap(&path).expect_err("refused");
+            let _ = std::fs::remove_file(&path);
+            assert!(e.starts_with(&path.display().to_string()), "{e}");
+            e
+        };
+        let e = case(
+            "old",
+            r#"{"format": "mopl-rmr-roadmap", "version": 1, "roadmap": {}}"#,
+        );
+        assert!(
+            e.contains("version 1") && e.contains("build the roadmap again"),
+            "{e}"
+        );
+        let e = case(
+            "other",
+            r#"{"format": "mopl-plan/1", "version": 2, "roadmap": 3}"#,
+        );
+        assert!(e.contains("`format` is `mopl-plan/1`"), "{e}");
+        // This format and version, a broken roadmap: the line and column of the fault.
+        let e = case(
+            "broken",
+            "{\"format\": \"mopl-rmr-roadmap\", \"version\": 2,\n \"roadmap\": {\"seed\": \"x\"}}",
+        );
+        assert!(e.contains(":2:") && e.contains("not a roadmap file"), "{e}");
+        let e = read_roadmap(&dir.join("mopl-no-such-roadmap.json")).expect_err("missing");
+        assert!(e.contains("cannot read the roadmap"), "{e}");
     }
 }
