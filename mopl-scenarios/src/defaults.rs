@@ -1,8 +1,11 @@
 //! The factories of the plugins that ship with mopl, registered by
 //! [`Registry::with_defaults`](crate::Registry::with_defaults).
 
-use std::sync::Arc;
+use std::collections::HashMap;
+use std::path::PathBuf;
+use std::sync::{Arc, Mutex};
 
+use mopl_planners::rmr::Roadmap;
 use mopl_planners::{
     Mopl, MoplParams, MoplSampler, MoplSamplerParams, Ptr, PtrParams, RmrStar, RmrStarParams,
     SummedMetric,
@@ -74,7 +77,10 @@ pub(crate) fn register(r: &mut Registry) -> Result<(), RegistryError> {
         let p: PtrParams = params.parse()?;
         Ok(Box::new(Ptr::new(ctx.name.clone(), p)?))
     })?;
-    r.register_planner("rmr_star", |params, ctx| {
+    // A scenario's roadmap file is read once per registry: a bench builds its planner again
+    // for every run, and the files run to tens of MB.
+    let roadmaps: Mutex<HashMap<PathBuf, Arc<Roadmap>>> = Mutex::default();
+    r.register_planner("rmr_star", move |params, ctx| {
         let p: RmrStarParams = params.parse()?;
         let file = p.roadmap.clone();
         let planner = RmrStar::new(ctx.name.clone(), p)?;
@@ -85,8 +91,16 @@ pub(crate) fn register(r: &mut Registry) -> Result<(), RegistryError> {
                     Some(dir) => dir.join(&f),
                     None => f.into(),
                 };
-                let roadmap = crate::roadmap_file::read_roadmap(&path)?;
-                planner.with_roadmap(Arc::new(roadmap))
+                let mut read = roadmaps.lock().unwrap_or_else(|e| e.into_inner());
+                let roadmap = match read.get(&path) {
+                    Some(r) => r.clone(),
+                    None => {
+                        let r = Arc::new(crate::roadmap_file::read_roadmap(&path)?);
+                        read.insert(path, r.clone());
+                        r
+                    }
+                };
+                planner.with_roadmap(roadmap)
             }
         }))
     })?;

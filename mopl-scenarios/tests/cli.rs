@@ -238,6 +238,25 @@ fn a_saved_roadmap_is_queried_as_if_built_and_serves_every_task_of_its_scene() {
     let o = mopl(&["bench", t2, "--runs", "2", "--roadmap", r]);
     assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
     assert!(stdout(&o).contains("(2 of 2)"), "{}", stdout(&o));
+    // A scenario that names the roadmap itself (relative to the scenario file) plans the same,
+    // and its bench reads the file once for all runs.
+    let own = dir.join("own");
+    std::fs::create_dir_all(&own).unwrap();
+    let named = small_cube_task(&own, 1, |t| {
+        t.replace("n: 6,", "n: 6, roadmap: \"../r.json\",")
+    });
+    let n1 = named.to_str().unwrap();
+    let p1 = dir.join("named.json");
+    let o = mopl(&["plan", n1, "--seed", "1", "--out", p1.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
+    assert_eq!(
+        std::fs::read(&p1).unwrap(),
+        std::fs::read(&loaded).unwrap(),
+        "the scenario's roadmap is the one given on the command line"
+    );
+    let o = mopl(&["bench", n1, "--runs", "3"]);
+    assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
+    assert!(stdout(&o).contains("(3 of 3)"), "{}", stdout(&o));
     let _ = std::fs::remove_dir_all(&dir);
 }
 
