@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use ron::extensions::Extensions;
 
 use crate::error::{Location, ScenarioError};
-use crate::locate::{Outline, line_col, offset_of_position, skip_blank, token_at};
+use crate::locate::{Outline, line_col, offset_of_position, runaway_string, skip_blank, token_at};
 use crate::spec::ScenarioSpec;
 use crate::suggest::nearest;
 
@@ -178,6 +178,29 @@ impl<'s> Source<'s> {
     /// A ron error at byte `offset` of the text, in the words of a scenario file.
     pub(crate) fn ron_error(&self, offset: usize, code: &ron::Error) -> ScenarioError {
         let offset = skip_blank(self.text, offset);
+        let syntax = matches!(
+            code,
+            ron::Error::ExpectedComma
+                | ron::Error::ExpectedStructLike
+                | ron::Error::ExpectedNamedStructLike(_)
+                | ron::Error::TrailingCharacters
+                | ron::Error::Eof
+        );
+        // A string left open: the mistake is where it starts, not where ron stumbled.
+        if let Some(start) = runaway_string(self.text, offset).filter(|_| syntax) {
+            let (line, _) = line_col(self.text, offset);
+            return ScenarioError::Parse {
+                at: self.at_offset(start),
+                message: format!(
+                    "this string runs on to line {line}, where {} follows it: is its closing \
+                     quote missing?",
+                    match token_at(self.text, offset) {
+                        t if t.is_empty() => "the end of the file".to_string(),
+                        t => format!("`{t}`"),
+                    }
+                ),
+            };
+        }
         let at = self.at_offset(offset);
         let found = || match token_at(self.text, offset) {
             t if t.is_empty() => "the end of the file".to_string(),

@@ -150,6 +150,35 @@ pub(crate) fn skip_blank(text: &str, offset: usize) -> usize {
     s.i
 }
 
+/// The start of the last string before `offset` when that string runs over a line end: a
+/// string left open swallows the text up to the next quote, and ron then stumbles on what
+/// follows, far from the mistake.
+pub(crate) fn runaway_string(text: &str, offset: usize) -> Option<usize> {
+    let mut s = Scan {
+        s: text.as_bytes(),
+        i: 0,
+    };
+    let mut last = None;
+    let end = offset.min(text.len());
+    while s.i < end {
+        s.ws();
+        match s.peek() {
+            Some(b'"') => {
+                let start = s.i;
+                s.string();
+                if s.i <= end {
+                    last = Some(start..s.i);
+                }
+            }
+            Some(b'\'') => s.string(),
+            Some(_) => s.i += 1,
+            None => break,
+        }
+    }
+    last.filter(|r| text[r.clone()].contains('\n'))
+        .map(|r| r.start)
+}
+
 /// The token at `offset`, shortened, for "found …" in messages.
 pub(crate) fn token_at(text: &str, offset: usize) -> String {
     let mut s = Scan {
@@ -383,6 +412,17 @@ impl Scan<'_> {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn a_string_left_open_is_found_where_it_starts() {
+        let open = "(a: \"x,\n b: \"y\")";
+        let y = open.find('y').unwrap();
+        assert_eq!(runaway_string(open, y), Some(4));
+        // Closed strings on one line each, and quotes in comments, are not.
+        let fine = "(a: \"x\", // a \"quote\n b: z w)";
+        assert_eq!(runaway_string(fine, fine.find('w').unwrap()), None);
+        assert_eq!(runaway_string("", 0), None);
+    }
+
     use super::*;
 
     const TEXT: &str = "Scenario(\n  name: \"x\", // comment (\n  objects: [\n    (name: \"a\", shape: Sphere(radius: 1)),\n    (name: \"b\", shape: Cylinder(radius: -2, half_height: 1), start: (1, 2, 3)),\n  ],\n  sampling_box: Some((min: (0, 0, 0))),\n)\n";
