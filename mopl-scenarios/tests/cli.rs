@@ -218,6 +218,8 @@ fn a_saved_roadmap_is_queried_as_if_built_and_serves_every_task_of_its_scene() {
         }
         let o = mopl(&args);
         assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
+        // `plan` runs the validator on its plan, the claimed cost included.
+        assert!(stdout(&o).contains("as claimed"), "{}", stdout(&o));
     }
     assert_eq!(
         std::fs::read(&loaded).unwrap(),

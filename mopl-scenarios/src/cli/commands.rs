@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use std::time::Duration;
 
 use mopl_core::validate::{ValidationOptions, validate as check};
-use mopl_core::{Outcome, OutcomeKind, PlanContext, PlanStats, Planner, Termination};
+use mopl_core::{Outcome, OutcomeKind, PlanContext, PlanStats, Planner, Termination, Trajectory};
 use mopl_planners::rmr::{RmrStar, RmrStarParams, Roadmap};
 use mopl_scenarios::roadmap_file::read_roadmap;
 use mopl_scenarios::{Built, Params, Registry, Scenario};
@@ -234,6 +234,13 @@ pub fn plan(a: &PlanArgs) -> Result<ExitCode, Failure> {
     );
     say!("{}", summary(&outcome.stats, outcome.solved()));
     let plan = outcome.trajectory.as_ref().filter(|_| outcome.solved());
+    // Every plan is checked by the independent validator before it is reported as one.
+    let verdict = plan.map(|t| verify(&built, t, outcome.stats.cost));
+    match &verdict {
+        Some(Ok(what)) => say!("  validated        {what}"),
+        Some(Err(why)) => eprintln!("the plan is invalid (a bug in the planner): {why}"),
+        None => {}
+    }
     if let Some(path) = &a.out {
         match plan {
             Some(t) => {
@@ -251,10 +258,9 @@ pub fn plan(a: &PlanArgs) -> Result<ExitCode, Failure> {
             .map_err(|e| format!("{}: cannot write the picture: {e}", path.display()))?;
         say!("picture written to {}", path.display());
     }
-    Ok(if plan.is_some() {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(1)
+    Ok(match verdict {
+        Some(Ok(_)) => ExitCode::SUCCESS,
+        _ => ExitCode::from(1),
     })
 }
 
@@ -271,32 +277,35 @@ pub fn validate(scenario: &str, plan_path: &Path) -> Result<ExitCode, Failure> {
         );
     }
     let built = loaded.build()?;
-    match check(
-        &built.problem,
-        &plan.trajectory,
-        &ValidationOptions::default(),
-    ) {
-        Ok(r) => {
-            let cost = match (plan.cost, built.planner.transition_cost()) {
-                (Some(claimed), Some(tc)) => {
-                    match mopl_core::cost::check_cost(&plan.trajectory, tc, claimed) {
-                        Ok(c) => format!(", cost {c:.6} as claimed"),
-                        Err(e) => {
-                            say!("invalid: {e}");
-                            return Ok(ExitCode::from(1));
-                        }
-                    }
-                }
-                _ => String::new(),
-            };
-            say!("valid: {} segments, {} checks{cost}", r.segments, r.checks);
+    match verify(&built, &plan.trajectory, plan.cost) {
+        Ok(what) => {
+            say!("valid: {what}");
             Ok(ExitCode::SUCCESS)
         }
-        Err(v) => {
-            say!("invalid: {v}");
+        Err(why) => {
+            say!("invalid: {why}");
             Ok(ExitCode::from(1))
         }
     }
+}
+
+/// The validator's verdict on `trajectory` in `built`'s problem, and on its `claimed` cost when
+/// the planner has a transition cost: what was checked, or why it fails.
+fn verify(built: &Built, trajectory: &Trajectory, claimed: Option<f64>) -> Result<String, String> {
+    let r = check(&built.problem, trajectory, &ValidationOptions::default())
+        .map_err(|v| v.to_string())?;
+    let cost = match (claimed, built.planner.transition_cost()) {
+        (Some(claimed), Some(tc)) => {
+            let c =
+                mopl_core::cost::check_cost(trajectory, tc, claimed).map_err(|e| e.to_string())?;
+            format!(", cost {c:.6} as claimed")
+        }
+        _ => String::new(),
+    };
+    Ok(format!(
+        "{} segments, {} checks{cost}",
+        r.segments, r.checks
+    ))
 }
 
 /// `mopl generate FAMILY --objects N`: the scenario text, printed or written to `out`.
