@@ -7,15 +7,10 @@
 
 use std::fmt::Write;
 
-use super::chart::{INK, Scale, auto_linear, escape, px};
+use super::chart::{GRID, HEIGHT, INK, SIDE, Scale, TOP, WIDTH, auto_linear, document, escape, px};
 
-const WIDTH: f64 = 640.0;
-const HEIGHT: f64 = 400.0;
-const SIDE: f64 = 72.0;
-const TOP: f64 = 40.0;
 /// Space under the plot for the group labels, the x title and the legend (px).
 const UNDER: f64 = 80.0;
-const GRID: &str = "#e3e3e3";
 /// The median's colour, red as in the paper's figures.
 const MEDIAN: &str = "#d62728";
 
@@ -90,14 +85,7 @@ pub fn render(chart: &BoxChart) -> String {
     let centre =
         |g: usize, k: usize| x0 + slot * (g as f64 + 0.5) + width * (k as f64 - (per - 1.0) / 2.0);
 
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{WIDTH:.0}\" height=\"{HEIGHT:.0}\" \
-         viewBox=\"0 0 {WIDTH:.0} {HEIGHT:.0}\" font-family=\"sans-serif\" font-size=\"12\">"
-    );
-    let _ = writeln!(s, "<title>{}</title>", escape(&chart.title));
-    s.push_str("<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n");
+    let mut s = document(&chart.title);
     let _ = writeln!(s, "<g stroke=\"{GRID}\" stroke-width=\"1\">");
     for t in &y.ticks {
         let yp = px(bottom - y.frac_at(t.at) * (bottom - top));

@@ -8,20 +8,20 @@
 use std::fmt::Write;
 
 /// Width of the picture (px).
-const WIDTH: f64 = 640.0;
+pub(super) const WIDTH: f64 = 640.0;
 /// Height of the picture (px).
-const HEIGHT: f64 = 400.0;
+pub(super) const HEIGHT: f64 = 400.0;
 /// Space left and right of the plot, for tick labels and the rotated axis titles (px).
-const SIDE: f64 = 72.0;
+pub(super) const SIDE: f64 = 72.0;
 /// Space above the plot, for the title (px).
-const TOP: f64 = 40.0;
+pub(super) const TOP: f64 = 40.0;
 /// Space under the plot for the x tick labels and the x title, before the legend (px).
 const UNDER: f64 = 52.0;
 /// Height of one legend row (px).
 const ROW: f64 = 18.0;
 /// The plot keeps at least this height however many legend rows there are (px).
 const MIN_PLOT_H: f64 = 120.0;
-const GRID: &str = "#e3e3e3";
+pub(super) const GRID: &str = "#e3e3e3";
 pub(super) const INK: &str = "#333333";
 const MARKER_R: f64 = 3.0;
 /// Up to this many distinct x values get a tick each; more get "nice" ticks.
@@ -399,6 +399,20 @@ fn legend_layout(series: &[Series], width: f64) -> (Vec<(usize, f64)>, usize) {
     (at, rows)
 }
 
+/// The start of a chart's SVG document: the root element (640 × 400 px, with a `viewBox`),
+/// the title, a white background.
+pub(super) fn document(title: &str) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{WIDTH:.0}\" height=\"{HEIGHT:.0}\" \
+         viewBox=\"0 0 {WIDTH:.0} {HEIGHT:.0}\" font-family=\"sans-serif\" font-size=\"12\">"
+    );
+    let _ = writeln!(s, "<title>{}</title>", escape(title));
+    s.push_str("<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n");
+    s
+}
+
 /// The chart as a standalone SVG document (640 × 400 px, with a `viewBox`), ending in a
 /// newline.
 pub fn render(chart: &Chart) -> String {
@@ -437,14 +451,7 @@ pub fn render(chart: &Chart) -> String {
     };
     let (pw, ph) = (plot.x1 - plot.x0, plot.bottom - plot.top);
 
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{WIDTH:.0}\" height=\"{HEIGHT:.0}\" \
-         viewBox=\"0 0 {WIDTH:.0} {HEIGHT:.0}\" font-family=\"sans-serif\" font-size=\"12\">"
-    );
-    let _ = writeln!(s, "<title>{}</title>", escape(&chart.title));
-    s.push_str("<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n");
+    let mut s = document(&chart.title);
     // Markers on the plot's edges (100 % on a 0..100 axis) must show whole, so the clip is a
     // little larger than the plot.
     let m = MARKER_R + 1.0;
