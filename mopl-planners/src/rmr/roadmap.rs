@@ -185,39 +185,22 @@ fn pack(bits: &[bool]) -> Vec<u64> {
 }
 
 /// The `k` nodes nearest to `q` (joint-space Euclidean) among those `keep` accepts, nearest
-/// first, ties by index; linear scan (the roadmaps are a few thousand nodes). A node's sum of
-/// squares stops once past the k-th best's, which leaves the answer as the full scan's.
+/// first, ties by index; linear scan (the roadmaps are a few thousand nodes).
 pub fn nearest(nodes: &[Vec<f64>], q: &[f64], k: usize, keep: impl Fn(usize) -> bool) -> Vec<u32> {
-    if k == 0 {
-        return Vec::new();
-    }
-    // (distance, index, sum of squares), nearest first.
-    let mut best: Vec<(f64, u32, f64)> = Vec::with_capacity(k + 1);
-    'nodes: for (i, n) in nodes.iter().enumerate() {
+    let mut best: Vec<(f64, u32)> = Vec::with_capacity(k + 1);
+    for (i, n) in nodes.iter().enumerate() {
         if !keep(i) {
             continue;
         }
-        let limit = if best.len() == k {
-            best[k - 1].2
-        } else {
-            f64::INFINITY
-        };
-        let mut s = 0.0;
-        for (x, y) in n.iter().zip(q) {
-            s += (x - y) * (x - y);
-            if s >= limit {
-                continue 'nodes;
-            }
-        }
-        let d = s.sqrt();
+        let d = joint_distance(n, q);
         if best.len() == k && d >= best[k - 1].0 {
             continue;
         }
-        let at = best.partition_point(|(e, ..)| *e <= d);
-        best.insert(at, (d, i as u32, s));
+        let at = best.partition_point(|(e, _)| *e <= d);
+        best.insert(at, (d, i as u32));
         best.truncate(k);
     }
-    best.into_iter().map(|(_, i, _)| i).collect()
+    best.into_iter().map(|(_, i)| i).collect()
 }
 
 impl Roadmap {
