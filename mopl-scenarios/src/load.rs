@@ -186,26 +186,23 @@ impl<'s> Source<'s> {
                 | ron::Error::TrailingCharacters
                 | ron::Error::Eof
         );
+        let found = || match token_at(self.text, offset) {
+            t if t.is_empty() => "the end of the file".to_string(),
+            t => format!("`{t}`"),
+        };
         // A string left open: the mistake is where it starts, not where ron stumbled.
-        if let Some(start) = runaway_string(self.text, offset).filter(|_| syntax) {
+        if let Some(start) = syntax.then(|| runaway_string(self.text, offset)).flatten() {
             let (line, _) = line_col(self.text, offset);
             return ScenarioError::Parse {
                 at: self.at_offset(start),
                 message: format!(
                     "this string runs on to line {line}, where {} follows it: is its closing \
                      quote missing?",
-                    match token_at(self.text, offset) {
-                        t if t.is_empty() => "the end of the file".to_string(),
-                        t => format!("`{t}`"),
-                    }
+                    found()
                 ),
             };
         }
         let at = self.at_offset(offset);
-        let found = || match token_at(self.text, offset) {
-            t if t.is_empty() => "the end of the file".to_string(),
-            t => format!("`{t}`"),
-        };
         let names = |v: &[&str]| v.iter().map(|s| s.to_string()).collect::<Vec<_>>();
         let message = match code {
             ron::Error::NoSuchStructField {
