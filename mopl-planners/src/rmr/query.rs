@@ -1,13 +1,12 @@
 //! RMR*'s query phase: the start's docking roadmap (the shared PRM*'s nodes tested for the start
-//! placement, the start joined to its nearest ones, transitions to every sampled grasp), an A*
+//! placement, the start joined to its nearest ones, transitions to every sampled grasp), a
 //! search for the cheapest path into the goal region with lazy collision checking (the path
-//! found is checked, its first colliding edge dropped and the search repeated; on the shared
-//! roadmap's edges, free without the object, only the object's pairs are tested), and the
-//! path's simplification within each contact.
+//! found is checked, its colliding edges dropped and the search repaired, [`super::lpa`]; on
+//! the shared roadmap's edges, free without the object, only the object's pairs are tested),
+//! and the path's simplification within each contact.
 
 use std::cell::OnceCell;
-use std::cmp::Ordering;
-use std::collections::{BinaryHeap, HashSet};
+use std::collections::HashSet;
 use std::time::Instant;
 
 use mopl_core::space::joint_distance;
@@ -16,6 +15,7 @@ use rand::RngExt;
 
 use super::bounds::Bounds;
 use super::contact::{ContactState, RigidContacts};
+use super::lpa::{self, Found, Lpa};
 use super::roadmap::{Roadmap, Stream, Transition, nearest, prm_star_k, stream};
 use crate::extend::Checker;
 
@@ -39,7 +39,7 @@ pub struct QueryOutcome {
     pub trajectory: Option<Trajectory>,
     /// Its cost: joint-space length plus the transition cost per change of contact.
     pub cost: Option<f64>,
-    /// Searches run.
+    /// Searches run: the first and each repair after edges were dropped.
     pub searches: u64,
     /// Edges found colliding and removed, in the order found.
     pub removed: Vec<RemovedEdge>,
@@ -76,35 +76,6 @@ pub struct QueryParams {
     pub label: String,
 }
 
-/// A heap entry: `v` reached from `parent` at cost `g`, ordered by `cost` = g + heuristic.
-struct Entry {
-    cost: f64,
-    g: f64,
-    v: Vertex,
-    parent: Vertex,
-}
-
-impl PartialEq for Entry {
-    fn eq(&self, o: &Self) -> bool {
-        self.cmp(o) == Ordering::Equal
-    }
-}
-impl Eq for Entry {}
-impl PartialOrd for Entry {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        Some(self.cmp(o))
-    }
-}
-impl Ord for Entry {
-    fn cmp(&self, o: &Self) -> Ordering {
-        // A min-heap on cost; ties broken by vertex so the order is total and reproducible.
-        o.cost
-            .total_cmp(&self.cost)
-            .then_with(|| o.v.cmp(&self.v))
-            .then_with(|| o.parent.cmp(&self.parent))
-    }
-}
-
 /// The search graph over a roadmap extended by one query's start (and goal).
 struct Graph<'r> {
     roadmap: &'r Roadmap,
@@ -127,6 +98,8 @@ struct Graph<'r> {
     /// the search a hash lookup per edge it looks at.
     near_invalid: Vec<bool>,
     free: HashSet<(Vertex, Vertex)>,
+    /// The search heuristic.
+    bounds: Bounds,
 }
 
 fn key(a: Vertex, b: Vertex) -> (Vertex, Vertex) {
@@ -168,9 +141,13 @@ impl Graph<'_> {
     fn edges(&self, v: Vertex, out: &mut Vec<(Vertex, f64)>) {
         out.clear();
         let r = self.roadmap;
+        let known_invalid = |w: Vertex| {
+            self.near_invalid[self.index(v)]
+                && self.near_invalid[self.index(w)]
+                && self.invalid.contains(&key(v, w))
+        };
         let motion = |out: &mut Vec<(Vertex, f64)>, w: Vertex| {
-            let flagged = self.near_invalid[self.index(v)] && self.near_invalid[self.index(w)];
-            if !flagged || !self.invalid.contains(&key(v, w)) {
+            if !known_invalid(w) {
                 out.push((w, joint_distance(self.q(v), self.q(w))));
             }
         };
@@ -203,10 +180,10 @@ impl Graph<'_> {
                 for &m in &tr.links[s as usize] {
                     motion(out, Vertex::Node { c, n: m });
                 }
-                out.push((
-                    Vertex::Side { t, s: 1 - s },
-                    self.transition_cost + tr.inner(),
-                ));
+                let across = Vertex::Side { t, s: 1 - s };
+                if !known_invalid(across) {
+                    out.push((across, self.transition_cost + tr.inner()));
+                }
             }
             Vertex::Start => {
                 for &m in &self.start_links {
@@ -251,8 +228,9 @@ impl Graph<'_> {
     /// ([`Bounds`]): every change of contact and the straight motions between them,
     /// collisions ignored. Infinite where the transitions lead to no goal placement, so the
     /// search never goes there.
-    /// `above`: a value known to exceed the bound at `v`, which only speeds it up.
-    fn heuristic(&self, v: Vertex, h: &mut Bounds, above: f64) -> f64 {
+    /// `near`: a neighbour and its bound plus the edge's length, at least v's bound by
+    /// consistency, which only speeds it up.
+    fn bound(&mut self, v: Vertex, near: Option<(Vertex, f64)>) -> f64 {
         let q = self.q(v);
         let Some(c) = self.contact(v) else {
             return 0.0;
@@ -261,112 +239,15 @@ impl Graph<'_> {
             return self.goal.as_ref().map_or(0.0, |g| joint_distance(q, g));
         }
         match v {
-            Vertex::Side { t, s } => h.side(t, s),
-            Vertex::Node { n, .. } => h.node(c as usize, n as usize, q, above),
-            _ => h.at(c as usize, q, above),
+            Vertex::Side { t, s } => self.bounds.side(t, s),
+            Vertex::Node { n, .. } => {
+                // Widened for rounding.
+                let above = near.map_or(f64::INFINITY, |(_, b)| b * (1.0 + 1e-9) + 1e-9);
+                let q = &self.roadmap.nodes[n as usize];
+                self.bounds.node(c as usize, n as usize, q, above)
+            }
+            _ => self.bounds.at(c as usize, q, f64::INFINITY),
         }
-    }
-
-    /// A* from the start to the cheapest terminal vertex over the edges not known to collide.
-    /// Without `free` it checks none: the lazy search of the paper, whose caller checks the
-    /// path found. With it, a link or retreat ([`is_link`]) is checked when the search would
-    /// settle the vertex it leads to, and dropped there if it collides: the path returned then
-    /// has free links, at the price of checking the link to every side it settles. Shared
-    /// roadmap edges, which seldom collide (only the object is left to test on them), stay
-    /// for the caller to check.
-    fn search(
-        &mut self,
-        deadline: Option<Instant>,
-        w: &mut Work,
-        mut free: Option<&mut dyn FnMut(Motion) -> bool>,
-    ) -> Option<(Vec<Vertex>, f64)> {
-        w.stamp += 1;
-        let n = self.vertex_count();
-        if w.g.len() < n {
-            w.g.resize(n, f64::INFINITY);
-            w.parent.resize(n, Vertex::Start);
-            w.seen.resize(n, 0);
-            w.reached.resize(n, 0);
-            w.learned.resize(n, 0.0);
-        }
-        w.settled.clear();
-        let stamp = w.stamp;
-        let mut heap = BinaryHeap::new();
-        let mut out = Vec::new();
-        let start = self.index(Vertex::Start);
-        let h0 = self
-            .heuristic(Vertex::Start, &mut w.h, f64::INFINITY)
-            .max(w.learned[start]);
-        heap.push(Entry {
-            cost: h0,
-            g: 0.0,
-            v: Vertex::Start,
-            parent: Vertex::Start,
-        });
-        let mut pops = 0u64;
-        while let Some(Entry {
-            cost: f,
-            g,
-            v,
-            parent,
-        }) = heap.pop()
-        {
-            let vi = self.index(v);
-            if w.seen[vi] == stamp {
-                continue;
-            }
-            pops += 1;
-            if pops % 1024 == 0 && deadline.is_some_and(|d| Instant::now() >= d) {
-                return None;
-            }
-            if let Some(free) = free.as_deref_mut()
-                && v != parent
-                && is_link(parent, v)
-                && !self.check(parent, v, free)
-            {
-                continue;
-            }
-            (w.parent[vi], w.seen[vi]) = (parent, stamp);
-            w.settled.push((vi as u32, g));
-            if self.terminal(v) {
-                if free.is_none() {
-                    for &(i, gi) in &w.settled {
-                        w.learned[i as usize] = w.learned[i as usize].max(g - gi);
-                    }
-                }
-                let mut path = vec![v];
-                let mut at = v;
-                while at != Vertex::Start {
-                    at = w.parent[self.index(at)];
-                    path.push(at);
-                }
-                path.reverse();
-                return Some((path, g));
-            }
-            self.edges(v, &mut out);
-            // v's bound plus an edge's length exceeds the bound at its end (consistency),
-            // widened for rounding.
-            let hv = f - g;
-            for &(u, c) in &out {
-                let ui = self.index(u);
-                // Pushed only when better than the best way to it so far (checking on settling,
-                // that way may yet collide).
-                let better = w.seen[ui] != stamp
-                    && (free.is_some() || w.reached[ui] != stamp || g + c < w.g[ui]);
-                if better {
-                    (w.reached[ui], w.g[ui]) = (stamp, g + c);
-                    let above = (hv + c) * (1.0 + 1e-9) + 1e-9;
-                    let f = g + c + self.heuristic(u, &mut w.h, above).max(w.learned[ui]);
-                    heap.push(Entry {
-                        cost: f,
-                        g: g + c,
-                        v: u,
-                        parent: v,
-                    });
-                }
-            }
-        }
-        None
     }
 
     /// Is the edge from `a` to `b` free? Cached. A change of contact checks the retreats on
@@ -431,6 +312,35 @@ impl Graph<'_> {
     }
 }
 
+impl lpa::Graph for Graph<'_> {
+    type V = Vertex;
+
+    fn count(&self) -> usize {
+        self.vertex_count()
+    }
+
+    fn index(&self, v: Vertex) -> usize {
+        Graph::index(self, v)
+    }
+
+    fn edges(&self, v: Vertex, out: &mut Vec<(Vertex, f64)>) {
+        Graph::edges(self, v, out);
+    }
+
+    fn terminal(&self, v: Vertex) -> bool {
+        Graph::terminal(self, v)
+    }
+
+    fn heuristic(&mut self, v: Vertex, near: Option<(Vertex, f64)>) -> f64 {
+        self.bound(v, near)
+    }
+
+    /// Links and retreats, unless known free (those known to collide are no edges).
+    fn unchecked(&self, from: Vertex, to: Vertex) -> bool {
+        is_link(from, to) && !self.free.contains(&key(from, to))
+    }
+}
+
 /// The transition sides joined to each node of one contact: node n's are
 /// `list[start[n]..start[n + 1]]`, in the order of the contact's sides.
 struct Joined {
@@ -483,26 +393,6 @@ struct Motion<'a> {
     to: &'a [f64],
     /// An edge of the shared roadmap: free without the object.
     shared: bool,
-}
-
-/// The search's arrays, kept over one query's searches.
-struct Work {
-    parent: Vec<Vertex>,
-    /// Per vertex: the stamp of the search that settled it, and of the one that reached it
-    /// at cost `g`.
-    seen: Vec<u32>,
-    reached: Vec<u32>,
-    g: Vec<f64>,
-    stamp: u32,
-    h: Bounds,
-    /// Per vertex, what earlier searches taught of its cost to the goal (Adaptive A*, Koenig
-    /// and Likhachev 2005): a search that reached the goal at cost C settled each vertex at
-    /// some g, and C − g bounds its cost to the goal from below in every later search, since
-    /// removing edges only makes paths dearer. Consistent like the bounds, and tighter along
-    /// the paths the earlier searches tried.
-    learned: Vec<f64>,
-    /// The vertices the current search settled, with their costs from the start.
-    settled: Vec<(u32, f64)>,
 }
 
 /// Runs one query on `roadmap`, which it extends by the start's contact and transitions for the
@@ -574,6 +464,12 @@ fn search_and_build(
             })
             .collect(),
     };
+    let bounds = Bounds::new(
+        &roadmap.transitions,
+        &goal_contacts,
+        roadmap.len(),
+        params.transition_cost,
+    );
     let mut graph = Graph {
         roadmap,
         start,
@@ -588,24 +484,10 @@ fn search_and_build(
         invalid: HashSet::new(),
         near_invalid: Vec::new(),
         free: HashSet::new(),
+        bounds,
     };
     graph.near_invalid = vec![false; graph.vertex_count()];
-    let bounds = Bounds::new(
-        &roadmap.transitions,
-        &graph.goal_contacts,
-        roadmap.len(),
-        params.transition_cost,
-    );
-    let mut work = Work {
-        parent: Vec::new(),
-        seen: Vec::new(),
-        reached: Vec::new(),
-        g: Vec::new(),
-        stamp: 0,
-        h: bounds,
-        learned: Vec::new(),
-        settled: Vec::new(),
-    };
+    let mut search = Lpa::new(&mut graph, Vertex::Start);
     let mut out = QueryOutcome::default();
     let mut checker = Checker::new(problem);
     out.searches = 1;
@@ -631,36 +513,50 @@ fn search_and_build(
         }
         ok
     };
-    // Search, check the path found, drop the edges that collide, search again: each round
-    // drops one, so it ends, with the cheapest path over free edges. Where many collide (a
-    // small roadmap, a goal out of reach) the rounds could run long: after `lazy_rounds` the
-    // searches check the links and retreats as they settle (the edges that mostly collide),
-    // so that each of the rounds left drops at least a shared roadmap edge.
+    // Search, check the path found, drop the edges that collide, search again (the search
+    // repairing itself where they were): each round drops one, so it ends, with the cheapest
+    // path over free edges. Where many collide (a small roadmap, a goal out of reach) the
+    // rounds could run long: after `lazy_rounds` the searches check the links and retreats as
+    // they settle (the edges that mostly collide), so that each of the rounds left drops at
+    // least a shared roadmap edge.
     let found = loop {
-        let settle = out.searches > params.lazy_rounds;
-        let found = if settle {
-            graph.search(params.deadline, &mut work, Some(&mut free))
-        } else {
-            graph.search(params.deadline, &mut work, None)
-        };
-        let Some((path, g)) = found else {
+        if params.deadline.is_some_and(|d| Instant::now() >= d) {
             break None;
+        }
+        let settle = out.searches > params.lazy_rounds;
+        let (path, g) = match search.compute(&mut graph, params.deadline, settle) {
+            Found::Path(path, g) => (path, g),
+            Found::None | Found::Timeout => break None,
+            Found::Check(a, b) => {
+                if !graph.check(a, b, &mut free) {
+                    search.remove(&mut graph, a, b);
+                }
+                continue;
+            }
         };
         // The links between a transition and the roadmap, and the retreats, collide most
         // often: all of them are checked first, then the rest up to the first collision.
         let link = |&(a, b): &(Vertex, Vertex)| is_link(a, b);
         let edges: Vec<(Vertex, Vertex)> = path.windows(2).map(|w| (w[0], w[1])).collect();
-        let mut links_free = true;
+        let mut colliding = Vec::new();
         for &(a, b) in edges.iter().filter(|e| link(e)) {
-            links_free &= graph.check(a, b, &mut free);
+            if !graph.check(a, b, &mut free) {
+                colliding.push((a, b));
+            }
         }
-        if links_free
-            && edges
-                .iter()
-                .filter(|e| !link(e))
-                .all(|&(a, b)| graph.check(a, b, &mut free))
-        {
+        if colliding.is_empty() {
+            colliding.extend(
+                edges
+                    .iter()
+                    .filter(|e| !link(e))
+                    .find(|&&(a, b)| !graph.check(a, b, &mut free)),
+            );
+        }
+        if colliding.is_empty() {
             break Some((path, g));
+        }
+        for (a, b) in colliding {
+            search.remove(&mut graph, a, b);
         }
         out.searches += 1;
     };
