@@ -8,8 +8,9 @@
 #                                             (many hours on 2 cores)
 #   NS="1 2 3 5 7 10 15 20 25" scripts/rmr_sweep.sh    the committed figures (about an hour)
 #
-# Every run builds its own roadmap, two runs at a time. Run it on a quiet machine: the
-# roadmap and query times are wall-clock times.
+# Every run builds its own roadmap, two runs at a time (JOBS=1: one at a time, each with all
+# the cores, about twice as long). Run it on a quiet machine: the roadmap and query times are
+# wall-clock times.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
@@ -19,6 +20,10 @@ runs=${RUNS:-30}
 # and a run takes a fraction of a second: more runs make Table II's ratios worth reading.
 ptr_runs=${PTR_RUNS:-200}
 timeout=${TIMEOUT:-120}
+jobs=()
+if [[ -n ${JOBS:-} ]]; then
+    jobs=(--jobs "$JOBS")
+fi
 out=target/benchmarks/rmr
 rm -rf "$out"
 mkdir -p "$out" docs
@@ -43,7 +48,8 @@ variant() {
         sed "$edit" "mopl-scenarios/scenarios/rmr_cube_$k.ron" > "$scene"
         grep -q "$3" "$scene" || { echo "$scene: the edit did not apply" >&2; exit 1; }
         echo "== $1, task $k: $runs runs" >&2
-        "$mopl" bench "$scene" --runs "$runs" --timeout "$timeout" --json "$dir/rmr_cube_$k.json" >&2
+        "$mopl" bench "$scene" --runs "$runs" --timeout "$timeout" "${jobs[@]}" \
+            --json "$dir/rmr_cube_$k.json" >&2
     done
 }
 

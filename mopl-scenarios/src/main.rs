@@ -148,6 +148,10 @@ enum Command {
         /// Worker threads; all cores when absent.
         #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
         threads: Option<u64>,
+        /// Runs at a time; one per worker thread when absent. `--jobs 1` gives each run all
+        /// the threads, so that its times are those of a planner with the machine to itself.
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+        jobs: Option<u64>,
         /// Write the figures as JSON to this file.
         #[arg(long, value_name = "OUT.json")]
         json: Option<PathBuf>,
@@ -212,6 +216,7 @@ fn main() -> ExitCode {
             limits,
             seed0,
             threads,
+            jobs,
             json,
             plans,
             roadmap,
@@ -221,6 +226,7 @@ fn main() -> ExitCode {
             limits: limits.limits(),
             seed0,
             threads: threads.map(|t| t as usize),
+            jobs: jobs.map(|j| j as usize),
             json,
             plans,
             roadmap,

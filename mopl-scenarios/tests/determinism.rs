@@ -62,31 +62,45 @@ fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
     v
 }
 
-fn bench(scenario: &str, seeds: (u64, u64), plans: &Path, threads: &str) {
-    let o = mopl(&[
+fn bench(scenario: &str, seeds: (u64, u64), plans: &Path, threads: &str, jobs: Option<&str>) {
+    let (runs, seed0) = (seeds.1.to_string(), seeds.0.to_string());
+    let mut args = vec![
         "bench",
         scenario,
         "--runs",
-        &seeds.1.to_string(),
+        &runs,
         "--seed0",
-        &seeds.0.to_string(),
+        &seed0,
         "--threads",
         threads,
         "--timeout",
         TIMEOUT,
         "--plans",
         plans.to_str().unwrap(),
-    ]);
+    ];
+    if let Some(j) = jobs {
+        args.extend(["--jobs", j]);
+    }
+    let o = mopl(&args);
     assert_eq!(o.status.code(), Some(0), "{}", describe(&o));
 }
 
-/// Benches `scenario` for `runs` seeds from `seed0` with 1 and with 2 threads: every run
-/// solves, the plan files are byte-identical, and each one validates.
-fn identical_over_thread_counts(scenario: &str, seed0: u64, runs: u64) {
+/// Benches `scenario` for `runs` seeds from `seed0` with 1 and with 2 threads (and, with
+/// `one_at_a_time`, 2 threads running one seed at a time): every run solves, the plan files are
+/// byte-identical, and each one validates.
+fn identical_over_thread_counts(scenario: &str, seed0: u64, runs: u64, one_at_a_time: bool) {
     let tmp = TempDir::new(&format!("bench-{scenario}"));
     let (one, two) = (tmp.0.join("threads-1"), tmp.0.join("threads-2"));
-    bench(scenario, (seed0, runs), &one, "1");
-    bench(scenario, (seed0, runs), &two, "2");
+    bench(scenario, (seed0, runs), &one, "1", None);
+    bench(scenario, (seed0, runs), &two, "2", None);
+    if one_at_a_time {
+        let alone = tmp.0.join("jobs-1");
+        bench(scenario, (seed0, runs), &alone, "2", Some("1"));
+        assert!(
+            files(&alone) == files(&one),
+            "{scenario}: --jobs 1 gives other plans"
+        );
+    }
 
     let (a, b) = (files(&one), files(&two));
     let names: Vec<String> = (seed0..seed0 + runs)
@@ -115,13 +129,13 @@ fn identical_over_thread_counts(scenario: &str, seed0: u64, runs: u64) {
 
 #[test]
 fn bench_plans_are_byte_identical_over_thread_counts() {
-    identical_over_thread_counts("mobile_blocked", SEED0, RUNS);
+    identical_over_thread_counts("mobile_blocked", SEED0, RUNS, true);
 }
 
 #[test]
 fn arm_bench_plans_are_byte_identical_over_thread_counts() {
     // Two seeds that solve kuka_table in about a second each in the dev profile.
-    identical_over_thread_counts("kuka_table", 1, 2);
+    identical_over_thread_counts("kuka_table", 1, 2, false);
 }
 
 #[test]

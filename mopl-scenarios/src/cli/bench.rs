@@ -1,5 +1,6 @@
-//! `mopl bench`: seeds run in parallel on a rayon pool, every plan validated, then the Table-I
-//! figures over the solved runs as a text table and optionally as JSON.
+//! `mopl bench`: seeds run in parallel on a rayon pool (`--jobs` at a time), every plan
+//! validated, then the Table-I figures over the solved runs as a text table and optionally as
+//! JSON.
 
 use crate::cli::say;
 use std::path::PathBuf;
@@ -27,6 +28,8 @@ pub struct BenchArgs {
     pub seed0: u64,
     /// Worker threads; all cores when `None`.
     pub threads: Option<usize>,
+    /// Runs at a time; one per thread when `None`.
+    pub jobs: Option<usize>,
     /// JSON report to write.
     pub json: Option<PathBuf>,
     /// Directory for the plan files.
@@ -67,6 +70,7 @@ pub fn bench(a: &BenchArgs) -> Result<ExitCode, Failure> {
     let threads = a
         .threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let jobs = a.jobs.unwrap_or(threads).max(1);
     let last_seed = a
         .seed0
         .checked_add(a.runs - 1)
@@ -132,12 +136,20 @@ pub fn bench(a: &BenchArgs) -> Result<ExitCode, Failure> {
         bar.inc(1);
         Ok(r)
     };
-    // An indexed parallel iterator collects in seed order whatever the thread count.
+    // `jobs` seeds at a time, each batch run in parallel: a run's own parallel parts share the
+    // pool with the others of its batch. An indexed parallel iterator collects in seed order
+    // whatever the thread count.
+    let seeds: Vec<u64> = (a.seed0..=last_seed).collect();
     let results: Result<Vec<RunResult>, Failure> = pool.install(|| {
-        (a.seed0..=last_seed)
-            .into_par_iter()
-            .map(one)
-            .collect::<Result<_, _>>()
+        let mut all = Vec::with_capacity(seeds.len());
+        for batch in seeds.chunks(jobs) {
+            let done: Vec<RunResult> = batch
+                .par_iter()
+                .map(|&s| one(s))
+                .collect::<Result<_, _>>()?;
+            all.extend(done);
+        }
+        Ok(all)
     });
     bar.finish_and_clear();
     let results = results?;
@@ -169,6 +181,7 @@ pub fn bench(a: &BenchArgs) -> Result<ExitCode, Failure> {
         invalid,
         timeout_s: budget.timeout.as_secs_f64(),
         threads,
+        jobs,
         seed0: a.seed0,
         stats: summaries(&solved),
     };

@@ -129,6 +129,8 @@ pub struct BenchReport {
     pub timeout_s: f64,
     /// Worker threads.
     pub threads: usize,
+    /// Runs at a time (the times are for so many sharing the threads).
+    pub jobs: usize,
     /// First seed.
     pub seed0: u64,
     /// Summary per figure over the solved runs (all 0 when none was solved).
@@ -154,14 +156,15 @@ pub fn table(report: &BenchReport, failures: &[(&str, usize)]) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "{} ({}): {} runs, seeds {}..={}, timeout {} s, threads {}",
+        "{} ({}): {} runs, seeds {}..={}, timeout {} s, threads {}, {} at a time",
         report.scenario,
         report.planner,
         report.runs,
         report.seed0,
         report.seed0 + report.runs.saturating_sub(1) as u64,
         report.timeout_s,
-        report.threads
+        report.threads,
+        report.jobs
     );
     let mut rest: Vec<String> = failures
         .iter()
@@ -250,6 +253,7 @@ mod tests {
             invalid: 0,
             timeout_s: 60.0,
             threads: 2,
+            jobs: 2,
             seed0: 1,
             stats: summaries(&solved),
         };
@@ -291,6 +295,7 @@ mod tests {
             "invalid",
             "timeout_s",
             "threads",
+            "jobs",
             "seed0",
             "stats",
         ] {

@@ -40,6 +40,27 @@ struct Cell {
     query_max_s: f64,
     /// The cost's distribution over the solved runs (reports without quartiles have none).
     cost_box: Option<Five>,
+    /// Worker threads, and runs at a time on them (reports before `--jobs` ran one per
+    /// thread).
+    threads: f64,
+    jobs: f64,
+}
+
+/// How the runs shared the machine, in words: "two runs at a time on 2 threads", or each
+/// setting seen where reports differ.
+fn at_a_time<'a>(cells: impl Iterator<Item = &'a Cell>) -> String {
+    let mut seen: Vec<(u64, u64)> = cells.map(|c| (c.jobs as u64, c.threads as u64)).collect();
+    seen.sort_unstable();
+    seen.dedup();
+    let words: Vec<String> = seen
+        .iter()
+        .map(|&(jobs, threads)| match jobs {
+            1 => format!("one run at a time on {threads} threads"),
+            2 => format!("two runs at a time on {threads} threads"),
+            j => format!("{j} runs at a time on {threads} threads"),
+        })
+        .collect();
+    words.join(" or ")
 }
 
 fn cell(path: &Path) -> Result<Option<Cell>, Failure> {
@@ -48,6 +69,7 @@ fn cell(path: &Path) -> Result<Option<Cell>, Failure> {
     }
     let r = Report::read(path)?;
     let solved = r.number("/solved")?;
+    let threads = r.number("/threads")?;
     let stat = |key: &str| r.number(&format!("/stats/{key}"));
     Ok(Some(Cell {
         runs: r.number("/runs")?,
@@ -67,6 +89,8 @@ fn cell(path: &Path) -> Result<Option<Cell>, Failure> {
             })
         })()
         .filter(|_| solved > 0.0),
+        threads,
+        jobs: r.number("/jobs").unwrap_or(threads),
     }))
 }
 
@@ -128,8 +152,9 @@ pub fn rmr(dir: &Path, figures: &Path) -> Result<String, Failure> {
     let ns: Vec<String> = sweep.iter().map(|(n, _)| n.to_string()).collect();
     let _ = writeln!(
         s,
-        "Size steps n = {} (N_c = 10n contacts, N_i = 100n nodes, N_t = n transition attempts per pair), {runs} runs per task and step, each building its own roadmap; two runs at a time on the two cores.\n",
-        ns.join(", ")
+        "Size steps n = {} (N_c = 10n contacts, N_i = 100n nodes, N_t = n transition attempts per pair), {runs} runs per task and step, each building its own roadmap; {}.\n",
+        ns.join(", "),
+        at_a_time(sweep.iter().flat_map(|(_, r)| r.iter().flatten()))
     );
     s.push_str("**Success rate [%]** (the paper's Fig. 4)\n\n");
     table_head(&mut s, "n");
@@ -355,4 +380,48 @@ pub fn rmr(dir: &Path, figures: &Path) -> Result<String, Failure> {
         let _ = writeln!(s, "![{}]({})\n", chart.title, path.display());
     }
     Ok(s)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A bench report of `runs` runs, all solved at cost `cost`, made `jobs` at a time.
+    fn report(cost: f64, jobs: Option<u64>) -> String {
+        let figure = |v: f64| {
+            format!(
+                r#"{{"mean": {v}, "std": 0.5, "median": {v}, "q1": {v}, "q3": {v}, "min": {v}, "max": {v}}}"#
+            )
+        };
+        let jobs = jobs.map_or(String::new(), |j| format!(r#""jobs": {j}, "#));
+        format!(
+            r#"{{"runs": 30, "solved": 30, "threads": 2, {jobs}"stats": {{"cost": {}, "roadmap_s": {}, "query_s": {}}}}}"#,
+            figure(cost),
+            figure(5.0),
+            figure(0.05)
+        )
+    }
+
+    #[test]
+    fn the_section_says_how_the_runs_shared_the_machine() {
+        let dir = std::env::temp_dir().join(format!("mopl-rmr-report-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        for (n, jobs) in [(10, Some(1)), (25, None)] {
+            let d = dir.join(format!("n{n}"));
+            std::fs::create_dir_all(&d).unwrap();
+            for k in 1..=TASKS {
+                let r = report(10.0 + k as f64 + 25.0 / n as f64, jobs);
+                std::fs::write(d.join(format!("rmr_cube_{k}.json")), r).unwrap();
+            }
+        }
+        std::fs::create_dir_all(dir.join("figures")).unwrap();
+        let md = rmr(&dir, &dir.join("figures")).unwrap();
+        assert!(
+            md.contains("one run at a time on 2 threads or two runs at a time on 2 threads"),
+            "{md}"
+        );
+        // Task 1's mean cost at n = 25.
+        assert!(md.contains("| 25 | 12.00 ± 0.50 |"), "{md}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }
