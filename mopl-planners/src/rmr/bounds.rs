@@ -23,8 +23,16 @@ struct Sides {
     /// The same by joint: joint j of every side, then joint j + 1. The Dijkstra's relaxation
     /// measures one side's distance to all others, a loop the compiler vectorises this way.
     columns: Vec<f64>,
-    /// Their bounds; once built, ascending.
+    /// Their bounds.
     bound: Vec<f64>,
+    /// Per side: was its bound its own change of contact's (a source that relaxed the
+    /// contact)? The others' came from one of those plus the straight way from it, so no
+    /// configuration is nearer to the goal through them: [`Bounds::at`] looks at the sources
+    /// alone.
+    source: Vec<bool>,
+    /// Once built, the sources' bounds, ascending, and their configurations, `dof` each.
+    near_bound: Vec<f64>,
+    near_qs: Vec<f64>,
 }
 
 impl Sides {
@@ -71,6 +79,7 @@ impl Sides {
             if v > self.bound[p as usize] {
                 continue;
             }
+            self.source[p as usize] = true;
             self.squared_distances(p as usize, dof, &mut squared);
             for (k, (b, &s)) in self.bound.iter_mut().zip(&squared).enumerate() {
                 let limit = *b - v;
@@ -87,13 +96,12 @@ impl Sides {
             .collect()
     }
 
-    /// Reorders the sides by ascending bound.
+    /// Lists the sources by ascending bound.
     fn sort(&mut self, dof: usize) {
-        let mut order: Vec<usize> = (0..self.len()).collect();
+        let mut order: Vec<usize> = (0..self.len()).filter(|&k| self.source[k]).collect();
         order.sort_by(|&a, &b| self.bound[a].total_cmp(&self.bound[b]).then(a.cmp(&b)));
-        self.ids = order.iter().map(|&k| self.ids[k]).collect();
-        self.bound = order.iter().map(|&k| self.bound[k]).collect();
-        self.qs = order
+        self.near_bound = order.iter().map(|&k| self.bound[k]).collect();
+        self.near_qs = order
             .iter()
             .flat_map(|&k| self.q(k, dof).to_vec())
             .collect();
@@ -152,6 +160,7 @@ impl Bounds {
                 sides.ids.push((2 * t + s) as u32);
                 sides.qs.extend_from_slice(&tr.via[s]);
                 sides.bound.push(if goal[c] { 0.0 } else { f64::INFINITY });
+                sides.source.push(false);
             }
         }
         for (c, sides) in contacts.iter_mut().enumerate() {
@@ -211,9 +220,6 @@ impl Bounds {
         }
         for sides in &mut contacts {
             sides.sort(dof);
-            for (k, &id) in sides.ids.iter().enumerate() {
-                at[id as usize].1 = k as u32;
-            }
         }
         Bounds {
             dof,
@@ -236,14 +242,15 @@ impl Bounds {
     /// or infinity; it only prunes, the answer is the same.
     pub(crate) fn at(&self, c: usize, q: &[f64], above: f64) -> f64 {
         let sides = &self.contacts[c];
+        let dof = self.dof;
         let mut best = above;
         let mut found = false;
-        for (k, &b) in sides.bound.iter().enumerate() {
+        for (k, &b) in sides.near_bound.iter().enumerate() {
             // Ascending bounds: none after this one does better.
             if b >= best {
                 break;
             }
-            if let Some(d) = within(q, sides.q(k, self.dof), best - b) {
+            if let Some(d) = within(q, &sides.near_qs[k * dof..(k + 1) * dof], best - b) {
                 (best, found) = (b + d, true);
             }
         }
