@@ -126,7 +126,7 @@ impl<V: Copy + Eq + Ord> Lpa<V> {
         lpa
     }
 
-    /// The state of `v`, made when first met (its heuristic computed then, `above` helping).
+    /// The state of `v`, made when first met (its heuristic computed then, `near` helping).
     fn state<G: Graph<V = V>>(&mut self, graph: &mut G, v: V, near: Option<(V, f64)>) -> usize {
         let i = graph.index(v);
         if self.slot[i] == u32::MAX {
@@ -294,7 +294,7 @@ impl<V: Copy + Eq + Ord> Lpa<V> {
         found
     }
 
-    /// The best settled terminal again, after the one that was lost its way in.
+    /// The best settled terminal again, after the best one lost its way in.
     fn regoal<G: Graph<V = V>>(&mut self, graph: &G) {
         (self.goal, self.goal_from) = (f64::INFINITY, None);
         for &t in &self.terminals {

@@ -48,7 +48,10 @@ pub struct RmrStarParams {
     /// start at the transition itself, as in the paper.
     pub retreat: f64,
     /// Lazy searches a query runs (each checks only the path it finds) before its searches
-    /// also check the links and retreats as they settle them.
+    /// also check the links and retreats as they settle them; by default never. Repaired
+    /// searches are cheap, checks are not: where many links collide, checking as they settle
+    /// (a few rounds) checked over ten times the links the lazy rounds do and took three times
+    /// as long (rmr_cube_7 at n = 25, seed 14: 33 406 checks in 5.9 s against 2 014 in 1.8 s).
     pub lazy_rounds: u64,
     /// A roadmap file (written by `mopl roadmap`, relative to the scenario file) to query
     /// instead of building a roadmap per run. The scenario loader reads it.
@@ -65,7 +68,7 @@ impl Default for RmrStarParams {
             gripper: GripperParams::default(),
             placements: Vec::new(),
             retreat: 0.1,
-            lazy_rounds: 32,
+            lazy_rounds: u64::MAX,
             roadmap: None,
         }
     }

@@ -515,10 +515,9 @@ fn search_and_build(
     };
     // Search, check the path found, drop the edges that collide, search again (the search
     // repairing itself where they were): each round drops one, so it ends, with the cheapest
-    // path over free edges. Where many collide (a small roadmap, a goal out of reach) the
-    // rounds could run long: after `lazy_rounds` the searches check the links and retreats as
-    // they settle (the edges that mostly collide), so that each of the rounds left drops at
-    // least a shared roadmap edge.
+    // path over free edges. After `lazy_rounds` (by default never) the searches check the
+    // links and retreats as they settle (the edges that mostly collide), so that each of the
+    // rounds left drops at least a shared roadmap edge: fewer rounds, more checks.
     let found = loop {
         if params.deadline.is_some_and(|d| Instant::now() >= d) {
             break None;
