@@ -1,9 +1,9 @@
 //! RMR*'s query phase: the start's docking roadmap (the shared PRM*'s nodes tested for the start
 //! placement, the start joined to its nearest ones, transitions to every sampled grasp), a
 //! search for the cheapest path into the goal region with lazy collision checking (the path
-//! found is checked, its colliding edges dropped and the search repaired, [`super::lpa`]; on
-//! the shared roadmap's edges, free without the object, only the object's pairs are tested),
-//! and the path's simplification within each contact.
+//! found is checked, its colliding edges dropped and the search repaired: Lifelong Planning
+//! A*; on the shared roadmap's edges, free without the object, only the object's pairs are
+//! tested), and the path's simplification within each contact.
 
 use std::cell::OnceCell;
 use std::collections::HashSet;
