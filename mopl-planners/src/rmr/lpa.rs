@@ -23,10 +23,10 @@ pub(crate) trait Graph {
     fn edges(&self, v: Self::V, out: &mut Vec<(Self::V, f64)>);
     /// Does `v` lie in the goal region?
     fn terminal(&self, v: Self::V) -> bool;
-    /// A consistent lower bound of the cost from `v` to the goal region. `near`: a neighbour
-    /// and its bound plus the edge's cost, which by consistency is at least v's (it may only
-    /// speed the bound up).
-    fn heuristic(&mut self, v: Self::V, near: Option<(Self::V, f64)>) -> f64;
+    /// A consistent lower bound of the cost from `v` to the goal region. `near`: a
+    /// neighbour's bound plus the edge's cost, by consistency at least v's, or infinity (it
+    /// may only speed the bound up).
+    fn heuristic(&mut self, v: Self::V, near: f64) -> f64;
     /// In a search that checks as it goes: must the edge from `from` to `to` be checked
     /// before `to` is settled through it?
     fn unchecked(&self, from: Self::V, to: Self::V) -> bool;
@@ -120,14 +120,14 @@ impl<V: Copy + Eq + Ord> Lpa<V> {
             out: Vec::new(),
             expansions: 0,
         };
-        let s = lpa.state(graph, start, None);
+        let s = lpa.state(graph, start, f64::INFINITY);
         lpa.states[s].rhs = 0.0;
         lpa.queue(s, start);
         lpa
     }
 
     /// The state of `v`, made when first met (its heuristic computed then, `near` helping).
-    fn state<G: Graph<V = V>>(&mut self, graph: &mut G, v: V, near: Option<(V, f64)>) -> usize {
+    fn state<G: Graph<V = V>>(&mut self, graph: &mut G, v: V, near: f64) -> usize {
         let i = graph.index(v);
         if self.slot[i] == u32::MAX {
             self.slot[i] = self.states.len() as u32;
@@ -260,7 +260,7 @@ impl<V: Copy + Eq + Ord> Lpa<V> {
                     if w == self.start {
                         continue;
                     }
-                    let sw = self.state(graph, w, Some((u, st.h + c)));
+                    let sw = self.state(graph, w, st.h + c);
                     if st.rhs + c < self.states[sw].rhs {
                         (self.states[sw].rhs, self.states[sw].from) = (st.rhs + c, u);
                         self.queue(sw, w);
@@ -411,9 +411,9 @@ mod tests {
         fn terminal(&self, v: u32) -> bool {
             v % self.w == self.w - 1
         }
-        fn heuristic(&mut self, v: u32, near: Option<(u32, f64)>) -> f64 {
+        fn heuristic(&mut self, v: u32, near: f64) -> f64 {
             let h = f64::from(self.w - 1 - v % self.w);
-            assert!(near.is_none_or(|(_, b)| h <= b + 1e-9), "consistency");
+            assert!(h <= near + 1e-9, "consistency");
             h
         }
         fn unchecked(&self, from: u32, to: u32) -> bool {

@@ -228,9 +228,9 @@ impl Graph<'_> {
     /// ([`Bounds`]): every change of contact and the straight motions between them,
     /// collisions ignored. Infinite where the transitions lead to no goal placement, so the
     /// search never goes there.
-    /// `near`: a neighbour and its bound plus the edge's length, at least v's bound by
-    /// consistency, which only speeds it up.
-    fn bound(&mut self, v: Vertex, near: Option<(Vertex, f64)>) -> f64 {
+    /// `near`: a neighbour's bound plus the edge's length, at least v's bound by consistency,
+    /// or infinity; it only speeds the bound up.
+    fn bound(&mut self, v: Vertex, near: f64) -> f64 {
         let q = self.q(v);
         let Some(c) = self.contact(v) else {
             return 0.0;
@@ -242,7 +242,7 @@ impl Graph<'_> {
             Vertex::Side { t, s } => self.bounds.side(t, s),
             Vertex::Node { n, .. } => {
                 // Widened for rounding.
-                let above = near.map_or(f64::INFINITY, |(_, b)| b * (1.0 + 1e-9) + 1e-9);
+                let above = near * (1.0 + 1e-9) + 1e-9;
                 let q = &self.roadmap.nodes[n as usize];
                 self.bounds.node(c as usize, n as usize, q, above)
             }
@@ -331,7 +331,7 @@ impl lpa::Graph for Graph<'_> {
         Graph::terminal(self, v)
     }
 
-    fn heuristic(&mut self, v: Vertex, near: Option<(Vertex, f64)>) -> f64 {
+    fn heuristic(&mut self, v: Vertex, near: f64) -> f64 {
         self.bound(v, near)
     }
 
