@@ -30,7 +30,8 @@ mkdir -p "$out" docs
 
 # The commit the binary is built from (the runs take hours; later edits are not in it).
 commit=$(git rev-parse --short HEAD)
-if ! git diff --quiet HEAD -- '*.rs' '*.ron' '*.toml' '*.urdf'; then
+# Untracked sources count too: the binary is built from them.
+if [[ -n $(git status --porcelain -- '*.rs' '*.ron' '*.toml' '*.urdf') ]]; then
     commit="$commit (with uncommitted changes)"
 fi
 cargo build --release --quiet -p mopl-scenarios

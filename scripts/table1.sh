@@ -49,7 +49,8 @@ for n in 2 4 6 8; do
 done
 
 commit=$(git rev-parse --short HEAD)
-if ! git diff --quiet HEAD --; then
+# Changed or untracked sources (the binary is built from them; untracked ones count too).
+if [[ -n $(git status --porcelain -- '*.rs' '*.ron' '*.toml' '*.urdf') ]]; then
     commit="$commit (with uncommitted changes)"
 fi
 cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//' || echo unknown)
