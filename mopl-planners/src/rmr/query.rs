@@ -100,6 +100,8 @@ struct Graph<'r> {
     free: HashSet<(Vertex, Vertex)>,
     /// The search heuristic.
     bounds: Bounds,
+    /// Per shared roadmap node, the lengths of its edges (in `neighbours` order), once asked.
+    lengths: Vec<OnceCell<Box<[f64]>>>,
 }
 
 fn key(a: Vertex, b: Vertex) -> (Vertex, Vertex) {
@@ -153,9 +155,19 @@ impl Graph<'_> {
         };
         match v {
             Vertex::Node { c, n } => {
-                for &m in &r.neighbours[n as usize] {
-                    if r.is_valid(c as usize, m as usize) {
-                        motion(out, Vertex::Node { c, n: m });
+                // The shared roadmap's edge lengths, measured once per node and query (the
+                // search asks for a node's edges in every contact it reaches it in).
+                let lengths = self.lengths[n as usize].get_or_init(|| {
+                    let q = &r.nodes[n as usize];
+                    r.neighbours[n as usize]
+                        .iter()
+                        .map(|&m| joint_distance(q, &r.nodes[m as usize]))
+                        .collect()
+                });
+                for (&m, &d) in r.neighbours[n as usize].iter().zip(lengths.iter()) {
+                    let w = Vertex::Node { c, n: m };
+                    if r.is_valid(c as usize, m as usize) && !known_invalid(w) {
+                        out.push((w, d));
                     }
                 }
                 let joined = self.joined[c as usize]
@@ -485,6 +497,7 @@ fn search_and_build(
         near_invalid: Vec::new(),
         free: HashSet::new(),
         bounds,
+        lengths: (0..roadmap.len()).map(|_| OnceCell::new()).collect(),
     };
     graph.near_invalid = vec![false; graph.vertex_count()];
     let mut search = Lpa::new(&mut graph, Vertex::Start);
