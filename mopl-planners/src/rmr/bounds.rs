@@ -97,7 +97,7 @@ impl Sides {
     }
 
     /// Lists the sources by ascending bound.
-    fn sort(&mut self, dof: usize) {
+    fn list_sources(&mut self, dof: usize) {
         let mut order: Vec<usize> = (0..self.len()).filter(|&k| self.source[k]).collect();
         order.sort_by(|&a, &b| self.bound[a].total_cmp(&self.bound[b]).then(a.cmp(&b)));
         self.near_bound = order.iter().map(|&k| self.bound[k]).collect();
@@ -219,7 +219,7 @@ impl Bounds {
             }
         }
         for sides in &mut contacts {
-            sides.sort(dof);
+            sides.list_sources(dof);
         }
         Bounds {
             dof,

@@ -76,11 +76,12 @@ impl<V: Ord> PartialOrd for Entry<V> {
 }
 impl<V: Ord> Ord for Entry<V> {
     fn cmp(&self, o: &Self) -> Ordering {
-        less(o.key, self.key).then_with(|| o.v.cmp(&self.v))
+        compare(o.key, self.key).then_with(|| o.v.cmp(&self.v))
     }
 }
 
-fn less(a: (f64, f64), b: (f64, f64)) -> Ordering {
+/// Keys in lexicographic order.
+fn compare(a: (f64, f64), b: (f64, f64)) -> Ordering {
     a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1))
 }
 
@@ -97,11 +98,11 @@ pub(crate) struct Lpa<V> {
     goal: f64,
     goal_from: Option<V>,
     out: Vec<(V, f64)>,
-    /// Vertices expanded, over all rounds.
-    pub expansions: u64,
+    /// Vertices expanded, over all rounds (for the deadline's checks).
+    expansions: u64,
 }
 
-/// Heuristic values stretched by this much when used as a bound from above, for rounding.
+/// A cost stretched by a hair, for rounding.
 fn widen(x: f64) -> f64 {
     x * (1.0 + 1e-9) + 1e-9
 }
@@ -156,7 +157,7 @@ impl<V: Copy + Eq + Ord> Lpa<V> {
         } else {
             let k = st.g.min(st.rhs);
             let key = (k + st.h, k);
-            if less(key, st.key) != Ordering::Equal {
+            if compare(key, st.key) != Ordering::Equal {
                 st.key = key;
                 self.heap.push(Entry { key, v });
             }
@@ -213,7 +214,7 @@ impl<V: Copy + Eq + Ord> Lpa<V> {
                     None => break (usize::MAX, self.start),
                     Some(e) => {
                         let s = self.met(graph, e.v).expect("queued vertices are met");
-                        if less(self.states[s].key, e.key) == Ordering::Equal {
+                        if compare(self.states[s].key, e.key) == Ordering::Equal {
                             break (s, e.v);
                         }
                         self.heap.pop();
@@ -225,7 +226,7 @@ impl<V: Copy + Eq + Ord> Lpa<V> {
             // (a vertex on the path may add up to a hair above the goal). Every vertex on the
             // path is then consistent.
             let goal = (widen(self.goal), f64::INFINITY);
-            if s == usize::MAX || less(self.states[s].key, goal) == Ordering::Greater {
+            if s == usize::MAX || compare(self.states[s].key, goal) == Ordering::Greater {
                 break match self.goal_from {
                     Some(t) if self.goal.is_finite() => match self.path(graph, t) {
                         Some(path) => Found::Path(path, self.goal),

@@ -143,10 +143,9 @@ impl Graph<'_> {
     fn edges(&self, v: Vertex, out: &mut Vec<(Vertex, f64)>) {
         out.clear();
         let r = self.roadmap;
+        let v_flagged = self.near_invalid[self.index(v)];
         let known_invalid = |w: Vertex| {
-            self.near_invalid[self.index(v)]
-                && self.near_invalid[self.index(w)]
-                && self.invalid.contains(&key(v, w))
+            v_flagged && self.near_invalid[self.index(w)] && self.invalid.contains(&key(v, w))
         };
         let motion = |out: &mut Vec<(Vertex, f64)>, w: Vertex| {
             if !known_invalid(w) {

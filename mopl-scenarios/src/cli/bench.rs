@@ -136,13 +136,15 @@ pub fn bench(a: &BenchArgs) -> Result<ExitCode, Failure> {
         bar.inc(1);
         Ok(r)
     };
-    // `jobs` seeds at a time, each batch run in parallel: a run's own parallel parts share the
-    // pool with the others of its batch. An indexed parallel iterator collects in seed order
-    // whatever the thread count.
+    // Fewer jobs than threads: batches of `jobs` seeds, each run in parallel, so that a run's
+    // own parallel parts have the threads the others leave. Otherwise all seeds in one batch,
+    // the threads taking the next seed as soon as they are free. An indexed parallel iterator
+    // collects in seed order whatever the thread count.
     let seeds: Vec<u64> = (a.seed0..=last_seed).collect();
+    let batch = if jobs < threads { jobs } else { seeds.len() };
     let results: Result<Vec<RunResult>, Failure> = pool.install(|| {
         let mut all = Vec::with_capacity(seeds.len());
-        for batch in seeds.chunks(jobs) {
+        for batch in seeds.chunks(batch) {
             let done: Vec<RunResult> = batch
                 .par_iter()
                 .map(|&s| one(s))
