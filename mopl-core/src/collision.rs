@@ -121,6 +121,50 @@ impl Shape {
         }
     }
 
+    /// A triangle mesh of the shape's surface in its own frame, for pictures: vertices and
+    /// triangles (indices into them). Round shapes are cut into `segments` around their axis.
+    /// A convex shape whose points are degenerate has no mesh.
+    pub fn to_trimesh(&self, segments: u32) -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
+        let n = segments.max(3);
+        let (points, triangles) = match self {
+            Shape::Sphere { radius } => Ball::new(*radius).to_trimesh(n, n / 2),
+            Shape::Cuboid { half_extents: h } => {
+                Cuboid::new(PVec3::new(h[0], h[1], h[2])).to_trimesh()
+            }
+            Shape::Cylinder {
+                radius,
+                half_height,
+            } => Cylinder::new(*half_height, *radius).to_trimesh(n),
+            Shape::Capsule {
+                radius,
+                half_height,
+            } => Capsule::new_y(*half_height, *radius).to_trimesh(n, n / 2),
+            Shape::Convex { points } => {
+                let pts: Vec<PVec3> = points
+                    .iter()
+                    .map(|p| PVec3::new(p[0], p[1], p[2]))
+                    .collect();
+                if self.check().is_err() {
+                    return (Vec::new(), Vec::new());
+                }
+                parry3d_f64::transformation::convex_hull(&pts)
+            }
+        };
+        // parry's round shapes stand along y; the project's along z.
+        let y_up = matches!(self, Shape::Cylinder { .. } | Shape::Capsule { .. });
+        let points = points
+            .iter()
+            .map(|p| {
+                if y_up {
+                    [p.x, -p.z, p.y]
+                } else {
+                    [p.x, p.y, p.z]
+                }
+            })
+            .collect();
+        (points, triangles)
+    }
+
     /// The parry shape and the rotation that makes parry's y-axis shapes stand along z.
     fn to_parry(&self) -> Result<(SharedShape, Pose3), CoreError> {
         self.check()?;
@@ -847,6 +891,66 @@ impl CollisionWorld {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn meshes_cover_their_shapes_and_no_more() {
+        let shapes = [
+            Shape::Sphere { radius: 0.3 },
+            Shape::Cuboid {
+                half_extents: [0.1, 0.2, 0.3],
+            },
+            Shape::Cylinder {
+                radius: 0.1,
+                half_height: 0.4,
+            },
+            Shape::Capsule {
+                radius: 0.1,
+                half_height: 0.4,
+            },
+            Shape::Convex {
+                points: vec![
+                    [0.0, 0.0, 0.0],
+                    [0.2, 0.0, 0.0],
+                    [0.0, 0.2, 0.0],
+                    [0.0, 0.0, 0.2],
+                    [0.05, 0.05, 0.05],
+                ],
+            },
+        ];
+        for shape in &shapes {
+            let (points, triangles) = shape.to_trimesh(16);
+            assert!(!triangles.is_empty(), "{shape:?}");
+            assert!(
+                triangles
+                    .iter()
+                    .flatten()
+                    .all(|&i| (i as usize) < points.len())
+            );
+            let r = shape.bounding_radius();
+            assert!(
+                points
+                    .iter()
+                    .all(|p| p[0].hypot(p[1]).hypot(p[2]) <= r + 1e-9)
+            );
+            // Round shapes stand along z, as their collision shapes do.
+            let top = points.iter().map(|p| p[2]).fold(f64::MIN, f64::max);
+            match shape {
+                Shape::Cylinder { half_height, .. } => assert!((top - half_height).abs() < 1e-9),
+                Shape::Capsule {
+                    half_height,
+                    radius,
+                } => assert!((top - half_height - radius).abs() < 1e-9),
+                _ => {}
+            }
+        }
+        // The convex hull drops the inner point.
+        let (points, _) = shapes[4].to_trimesh(16);
+        assert_eq!(points.len(), 4);
+        let flat = Shape::Convex {
+            points: vec![[0.0; 3]; 3],
+        };
+        assert!(flat.to_trimesh(8).1.is_empty());
+    }
     use crate::robot::{JointLimit, Link};
     use crate::{Iso3, Vec3};
 

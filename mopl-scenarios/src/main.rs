@@ -94,6 +94,10 @@ enum Command {
         /// Draw the scenario and the plan, seen from above, into this SVG file.
         #[arg(long, value_name = "PICTURE.svg")]
         svg: Option<PathBuf>,
+        /// Write a page that shows the scene in 3-D and plays the plan (one self-contained
+        /// HTML file).
+        #[arg(long, value_name = "PLAYER.html")]
+        html: Option<PathBuf>,
         /// Query this RMR* roadmap (from `mopl roadmap`) instead of building one.
         #[arg(long, value_name = "ROADMAP.json")]
         roadmap: Option<PathBuf>,
@@ -109,6 +113,19 @@ enum Command {
         /// Where the roadmap goes (JSON).
         #[arg(long, value_name = "ROADMAP.json")]
         out: PathBuf,
+    },
+    /// Draws a saved plan: a 3-D player page, a top view, or both.
+    View {
+        /// A bundled scenario's name or the path of a .ron file.
+        scenario: String,
+        /// The plan file, as `mopl plan --out` writes it.
+        plan: PathBuf,
+        /// Write a page that shows the scene in 3-D and plays the plan.
+        #[arg(long, value_name = "PLAYER.html")]
+        html: Option<PathBuf>,
+        /// Draw the scenario and the plan, seen from above, into this SVG file.
+        #[arg(long, value_name = "PICTURE.svg")]
+        svg: Option<PathBuf>,
     },
     /// Checks a plan file against a scenario with the independent validator.
     Validate {
@@ -174,6 +191,7 @@ fn main() -> ExitCode {
             limits,
             out,
             svg,
+            html,
             roadmap,
         } => cli::commands::plan(&cli::commands::PlanArgs {
             scenario,
@@ -181,8 +199,15 @@ fn main() -> ExitCode {
             limits: limits.limits(),
             out,
             svg,
+            html,
             roadmap,
         }),
+        Command::View {
+            scenario,
+            plan,
+            html,
+            svg,
+        } => cli::commands::view(&scenario, &plan, html.as_deref(), svg.as_deref()),
         Command::Roadmap {
             scenario,
             seed,

@@ -14,7 +14,7 @@ use mopl_scenarios::{Built, Params, Registry, Scenario};
 use std::sync::Arc;
 
 use super::planfile::PlanFile;
-use super::svg;
+use super::{player, svg};
 
 /// A message for stderr; the command then exits with 2 (bad input).
 pub type Failure = String;
@@ -212,6 +212,8 @@ pub struct PlanArgs {
     pub out: Option<PathBuf>,
     /// Picture to write.
     pub svg: Option<PathBuf>,
+    /// Player page to write.
+    pub html: Option<PathBuf>,
     /// An RMR* roadmap file to query.
     pub roadmap: Option<PathBuf>,
 }
@@ -253,15 +255,59 @@ pub fn plan(a: &PlanArgs) -> Result<ExitCode, Failure> {
             None => eprintln!("no plan, so {} was not written", path.display()),
         }
     }
-    if let Some(path) = &a.svg {
-        std::fs::write(path, svg::render(&built.problem, plan))
-            .map_err(|e| format!("{}: cannot write the picture: {e}", path.display()))?;
-        say!("picture written to {}", path.display());
-    }
+    let title = format!("{} · {planner} · seed {}", loaded.name(), a.seed);
+    pictures(&built, plan, &title, a.html.as_deref(), a.svg.as_deref())?;
     Ok(match verdict {
         Some(Ok(_)) => ExitCode::SUCCESS,
         _ => ExitCode::from(1),
     })
+}
+
+/// Writes the top view to `svg` and the player page to `html`, those asked for.
+fn pictures(
+    built: &Built,
+    plan: Option<&Trajectory>,
+    title: &str,
+    html: Option<&Path>,
+    svg: Option<&Path>,
+) -> Result<(), Failure> {
+    if let Some(path) = svg {
+        std::fs::write(path, svg::render(&built.problem, plan))
+            .map_err(|e| format!("{}: cannot write the picture: {e}", path.display()))?;
+        say!("picture written to {}", path.display());
+    }
+    if let Some(path) = html {
+        std::fs::write(path, player::render(&built.problem, plan, title))
+            .map_err(|e| format!("{}: cannot write the player: {e}", path.display()))?;
+        say!("player written to {}", path.display());
+    }
+    Ok(())
+}
+
+/// `mopl view`: draws a saved plan into the pictures asked for (after validating it, so that a
+/// picture never shows a plan the scenario does not accept without saying so).
+pub fn view(
+    scenario: &str,
+    plan_path: &Path,
+    html: Option<&Path>,
+    svg: Option<&Path>,
+) -> Result<ExitCode, Failure> {
+    if html.is_none() && svg.is_none() {
+        return Err("nothing to draw: give --html PLAYER.html, --svg PICTURE.svg or both".into());
+    }
+    let loaded = Loaded::new(scenario)?;
+    let plan = PlanFile::read(plan_path).map_err(|e| e.to_string())?;
+    let built = loaded.build()?;
+    if let Err(why) = verify(&built, &plan.trajectory, plan.cost) {
+        eprintln!(
+            "warning: {} is not a valid plan of `{}`: {why}",
+            plan_path.display(),
+            loaded.name()
+        );
+    }
+    let title = format!("{} · {} · seed {}", loaded.name(), plan.planner, plan.seed);
+    pictures(&built, Some(&plan.trajectory), &title, html, svg)?;
+    Ok(ExitCode::SUCCESS)
 }
 
 /// `mopl validate`: exit 0 when the plan is valid, 1 when not.

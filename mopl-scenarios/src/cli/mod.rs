@@ -8,6 +8,7 @@ pub mod chart;
 pub mod commands;
 pub mod footprint;
 pub mod planfile;
+pub mod player;
 pub mod report;
 pub mod rmr_report;
 pub mod roadmap;
