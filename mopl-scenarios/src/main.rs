@@ -175,6 +175,10 @@ enum Command {
         /// Write each run's plan to DIR/seed-N.json (N the seed).
         #[arg(long, value_name = "DIR")]
         plans: Option<PathBuf>,
+        /// Draw box plots of the solved runs' search time and path length, and the share of
+        /// runs solved against time, into this SVG file.
+        #[arg(long, value_name = "PLOT.svg")]
+        svg: Option<PathBuf>,
         /// Every run queries this RMR* roadmap (from `mopl roadmap`) instead of building one.
         #[arg(long, value_name = "ROADMAP.json")]
         roadmap: Option<PathBuf>,
@@ -244,6 +248,7 @@ fn main() -> ExitCode {
             jobs,
             json,
             plans,
+            svg,
             roadmap,
         } => cli::bench::bench(&cli::bench::BenchArgs {
             scenario,
@@ -254,6 +259,7 @@ fn main() -> ExitCode {
             jobs: jobs.map(|j| j as usize),
             json,
             plans,
+            svg,
             roadmap,
         }),
     };

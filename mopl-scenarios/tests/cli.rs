@@ -134,6 +134,47 @@ fn a_planned_path_is_valid() {
     let o = mopl(&["validate", "mobile_blocked", plan_s]);
     assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
     assert!(stdout(&o).starts_with("valid: "), "{}", stdout(&o));
+    // The saved plan drawn again: the player page, whole.
+    let page = dir.join("p.html");
+    let o = mopl(&[
+        "view",
+        "mobile_blocked",
+        plan_s,
+        "--html",
+        page.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
+    let html = std::fs::read_to_string(&page).unwrap();
+    assert!(html.starts_with("<!doctype html>") && html.trim_end().ends_with("</html>"));
+    assert!(html.contains("<title>mobile_blocked · mopl · seed 1</title>"));
+    // Asked to draw nothing, it says what it can draw.
+    let o = mopl(&["view", "mobile_blocked", plan_s]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--html PLAYER.html"), "{}", stderr(&o));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_benchmark_draws_its_times_lengths_and_success() {
+    let dir = temp_dir("bench-svg");
+    let svg = dir.join("b.svg");
+    let o = mopl(&[
+        "bench",
+        "mobile_blocked",
+        "--runs",
+        "3",
+        "--svg",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let picture = std::fs::read_to_string(&svg).unwrap();
+    assert!(picture.contains("mobile_blocked: 3 of 3 runs solved by mopl"));
+    for chart in ["search time", "path length", "success over time"] {
+        assert!(
+            picture.contains(&format!("<title>{chart}</title>")),
+            "{chart}"
+        );
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }
 

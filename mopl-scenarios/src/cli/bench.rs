@@ -1,6 +1,6 @@
 //! `mopl bench`: seeds run in parallel on a rayon pool (`--jobs` at a time), every plan
 //! validated, then the Table-I figures over the solved runs as a text table and optionally as
-//! JSON.
+//! JSON and as a picture (`benchplot`).
 
 use crate::cli::say;
 use std::path::PathBuf;
@@ -12,6 +12,7 @@ use mopl_core::validate::{ValidationOptions, validate};
 use mopl_core::{OutcomeKind, PlanStats};
 use rayon::prelude::*;
 
+use super::benchplot::{self, RunFigures};
 use super::commands::{Failure, Limits, Loaded, run};
 use super::planfile::PlanFile;
 use super::report::{BenchReport, summaries, table};
@@ -34,6 +35,8 @@ pub struct BenchArgs {
     pub json: Option<PathBuf>,
     /// Directory for the plan files.
     pub plans: Option<PathBuf>,
+    /// Picture of the figures to write (SVG).
+    pub svg: Option<PathBuf>,
     /// An RMR* roadmap file every run queries.
     pub roadmap: Option<PathBuf>,
 }
@@ -198,6 +201,20 @@ pub fn bench(a: &BenchArgs) -> Result<ExitCode, Failure> {
         ),
     ];
     say!("{}", table(&report, &failures).trim_end());
+    if let Some(path) = &a.svg {
+        let runs: Vec<RunFigures> = results
+            .iter()
+            .map(|r| RunFigures {
+                solved: r.counts(),
+                time_s: r.stats.total_s,
+                length_m: r.stats.path_length_m,
+            })
+            .collect();
+        let picture = benchplot::render(&report.scenario, &report.planner, &runs, report.timeout_s);
+        std::fs::write(path, picture)
+            .map_err(|e| format!("{}: cannot write the picture: {e}", path.display()))?;
+        say!("picture written to {}", path.display());
+    }
     if let Some(path) = &a.json {
         let mut text = serde_json::to_string_pretty(&report).expect("report serialises");
         text.push('\n');

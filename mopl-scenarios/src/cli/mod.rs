@@ -3,6 +3,7 @@
 
 pub mod bench;
 pub mod benchmarks;
+pub mod benchplot;
 pub mod boxplot;
 pub mod chart;
 pub mod commands;
