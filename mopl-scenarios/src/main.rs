@@ -98,6 +98,10 @@ enum Command {
         /// HTML file).
         #[arg(long, value_name = "PLAYER.html")]
         html: Option<PathBuf>,
+        /// Draw the scenario and the plan seen from the side (x to the right, z up), for arm
+        /// scenes, into this SVG file.
+        #[arg(long, value_name = "SIDE.svg")]
+        side_svg: Option<PathBuf>,
         /// Query this RMR* roadmap (from `mopl roadmap`) instead of building one.
         #[arg(long, value_name = "ROADMAP.json")]
         roadmap: Option<PathBuf>,
@@ -126,6 +130,9 @@ enum Command {
         /// Draw the scenario and the plan, seen from above, into this SVG file.
         #[arg(long, value_name = "PICTURE.svg")]
         svg: Option<PathBuf>,
+        /// Draw them seen from the side (x to the right, z up) into this SVG file.
+        #[arg(long, value_name = "SIDE.svg")]
+        side_svg: Option<PathBuf>,
     },
     /// Checks a plan file against a scenario with the independent validator.
     Validate {
@@ -196,14 +203,18 @@ fn main() -> ExitCode {
             out,
             svg,
             html,
+            side_svg,
             roadmap,
         } => cli::commands::plan(&cli::commands::PlanArgs {
             scenario,
             seed,
             limits: limits.limits(),
             out,
-            svg,
-            html,
+            pictures: cli::commands::Pictures {
+                svg,
+                side_svg,
+                html,
+            },
             roadmap,
         }),
         Command::View {
@@ -211,7 +222,16 @@ fn main() -> ExitCode {
             plan,
             html,
             svg,
-        } => cli::commands::view(&scenario, &plan, html.as_deref(), svg.as_deref()),
+            side_svg,
+        } => cli::commands::view(
+            &scenario,
+            &plan,
+            &cli::commands::Pictures {
+                svg,
+                side_svg,
+                html,
+            },
+        ),
         Command::Roadmap {
             scenario,
             seed,

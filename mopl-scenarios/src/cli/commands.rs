@@ -210,10 +210,8 @@ pub struct PlanArgs {
     pub limits: Limits,
     /// Plan file to write.
     pub out: Option<PathBuf>,
-    /// Picture to write.
-    pub svg: Option<PathBuf>,
-    /// Player page to write.
-    pub html: Option<PathBuf>,
+    /// Pictures to write.
+    pub pictures: Pictures,
     /// An RMR* roadmap file to query.
     pub roadmap: Option<PathBuf>,
 }
@@ -256,44 +254,60 @@ pub fn plan(a: &PlanArgs) -> Result<ExitCode, Failure> {
         }
     }
     let title = format!("{} · {planner} · seed {}", loaded.name(), a.seed);
-    pictures(&built, plan, &title, a.html.as_deref(), a.svg.as_deref())?;
+    a.pictures.write(&built, plan, &title)?;
     Ok(match verdict {
         Some(Ok(_)) => ExitCode::SUCCESS,
         _ => ExitCode::from(1),
     })
 }
 
-/// Writes the top view to `svg` and the player page to `html`, those asked for.
-fn pictures(
-    built: &Built,
-    plan: Option<&Trajectory>,
-    title: &str,
-    html: Option<&Path>,
-    svg: Option<&Path>,
-) -> Result<(), Failure> {
-    if let Some(path) = svg {
-        std::fs::write(path, svg::render(&built.problem, plan))
-            .map_err(|e| format!("{}: cannot write the picture: {e}", path.display()))?;
-        say!("picture written to {}", path.display());
+/// The pictures of a plan a command was asked for.
+#[derive(Debug, Default)]
+pub struct Pictures {
+    /// Top view (SVG).
+    pub svg: Option<PathBuf>,
+    /// Side view (SVG).
+    pub side_svg: Option<PathBuf>,
+    /// The 3-D player page (HTML).
+    pub html: Option<PathBuf>,
+}
+
+impl Pictures {
+    fn none(&self) -> bool {
+        self.svg.is_none() && self.side_svg.is_none() && self.html.is_none()
     }
-    if let Some(path) = html {
-        std::fs::write(path, player::render(&built.problem, plan, title))
-            .map_err(|e| format!("{}: cannot write the player: {e}", path.display()))?;
-        say!("player written to {}", path.display());
+
+    /// Writes those asked for; `title` heads the player page.
+    fn write(&self, built: &Built, plan: Option<&Trajectory>, title: &str) -> Result<(), Failure> {
+        let problem = &built.problem;
+        save(&self.svg, "picture", || svg::render(problem, plan))?;
+        save(&self.side_svg, "side view", || {
+            svg::render_side(problem, plan)
+        })?;
+        save(&self.html, "player", || {
+            player::render(problem, plan, title)
+        })
+    }
+}
+
+/// Writes `make()` to `path` when there is one, saying so; the error names the file.
+fn save(path: &Option<PathBuf>, what: &str, make: impl FnOnce() -> String) -> Result<(), Failure> {
+    if let Some(path) = path {
+        std::fs::write(path, make())
+            .map_err(|e| format!("{}: cannot write the {what}: {e}", path.display()))?;
+        say!("{what} written to {}", path.display());
     }
     Ok(())
 }
 
 /// `mopl view`: draws a saved plan into the pictures asked for (after validating it, so that a
 /// picture never shows a plan the scenario does not accept without saying so).
-pub fn view(
-    scenario: &str,
-    plan_path: &Path,
-    html: Option<&Path>,
-    svg: Option<&Path>,
-) -> Result<ExitCode, Failure> {
-    if html.is_none() && svg.is_none() {
-        return Err("nothing to draw: give --html PLAYER.html, --svg PICTURE.svg or both".into());
+pub fn view(scenario: &str, plan_path: &Path, pictures: &Pictures) -> Result<ExitCode, Failure> {
+    if pictures.none() {
+        return Err(
+            "nothing to draw: give --html PLAYER.html, --svg PICTURE.svg or --side-svg SIDE.svg"
+                .into(),
+        );
     }
     let loaded = Loaded::new(scenario)?;
     let plan = PlanFile::read(plan_path).map_err(|e| e.to_string())?;
@@ -306,7 +320,7 @@ pub fn view(
         );
     }
     let title = format!("{} · {} · seed {}", loaded.name(), plan.planner, plan.seed);
-    pictures(&built, Some(&plan.trajectory), &title, html, svg)?;
+    pictures.write(&built, Some(&plan.trajectory), &title)?;
     Ok(ExitCode::SUCCESS)
 }
 

@@ -20,7 +20,8 @@ pub enum Footprint {
 
 impl Footprint {
     /// The footprint of `shape` placed at `pose`. Boxes and hulls project exactly (the convex
-    /// hull of their projected corners); round shapes are drawn as discs about their centre.
+    /// hull of their projected corners); balls, and cylinders and capsules standing upright,
+    /// are discs about their centre; a lying cylinder or capsule, the hull of its mesh.
     pub fn of(shape: &Shape, pose: &Iso3) -> Footprint {
         let c = pose.translation.vector;
         let project = |pts: &mut dyn Iterator<Item = [f64; 3]>| {
@@ -32,7 +33,11 @@ impl Footprint {
                 .collect();
             Footprint::Polygon(convex_hull(pts))
         };
+        let upright = (pose.rotation * mopl_core::Vec3::z()).z.abs() > 1.0 - 1e-9;
         match shape {
+            Shape::Cylinder { .. } | Shape::Capsule { .. } if !upright => {
+                project(&mut shape.to_trimesh(24).0.into_iter())
+            }
             Shape::Sphere { radius }
             | Shape::Cylinder { radius, .. }
             | Shape::Capsule { radius, .. } => Footprint::Circle {
@@ -125,6 +130,23 @@ mod tests {
         for (x, y) in pts {
             assert!(((x * x + y * y).sqrt() - 2f64.sqrt()).abs() < 1e-9);
         }
+    }
+
+    #[test]
+    fn a_lying_cylinder_projects_to_its_side_rectangle() {
+        let lying = Iso3::new(
+            Vec3::new(1.0, 0.0, 0.0),
+            Vec3::new(std::f64::consts::FRAC_PI_2, 0.0, 0.0),
+        );
+        let cylinder = Shape::Cylinder {
+            radius: 0.1,
+            half_height: 0.5,
+        };
+        let (x0, y0, x1, y1) = Footprint::of(&cylinder, &lying).bounds();
+        assert!((x0 - 0.9).abs() < 1e-9 && (x1 - 1.1).abs() < 1e-9);
+        assert!((y0 + 0.5).abs() < 1e-9 && (y1 - 0.5).abs() < 1e-9);
+        let upright = Footprint::of(&cylinder, &Iso3::identity());
+        assert!(matches!(upright, Footprint::Circle { r, .. } if r == 0.1));
     }
 
     #[test]

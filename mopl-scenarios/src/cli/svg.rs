@@ -1,7 +1,9 @@
 //! A top view of a scenario and its plan as SVG: supports, obstacles, objects at the start and at
-//! the end, object goals, and the tool's path coloured by contact state (as Fig. 7 of the paper).
+//! the end, object goals, and the tool's path coloured by contact state (as Fig. 7 of the paper);
+//! and the same seen from the side (from −y: x to the right, z up), for arm scenes.
 //!
 //! Pure string building: world x to the right, world y up (the SVG y axis is flipped by hand).
+//! The side view is the top view of the world turned a quarter about x.
 
 use std::fmt::Write;
 
@@ -70,10 +72,14 @@ fn escape(s: &str) -> String {
 
 /// The tool's (x, y) along every segment; each piece is subdivided a little so that curved tool
 /// paths of arms look curved, while straight ones stay light.
-fn tool_paths(problem: &Problem, plan: &Trajectory) -> Vec<(Contact, Vec<(f64, f64)>)> {
+fn tool_paths(
+    problem: &Problem,
+    plan: &Trajectory,
+    turn: &Iso3,
+) -> Vec<(Contact, Vec<(f64, f64)>)> {
     let robot = &*problem.robot;
     let xy = |q: &[f64]| {
-        let t = robot.tool_pose(q).translation.vector;
+        let t = turn * robot.tool_pose(q).translation.vector;
         (t.x, t.y)
     };
     plan.segments
@@ -128,19 +134,33 @@ fn scale_bar_length(span: f64) -> f64 {
         .unwrap_or(p)
 }
 
-/// The picture of `problem` and, when given, of `plan`, as an SVG document.
+/// The picture of `problem` and, when given, of `plan`, seen from above, as an SVG document.
 pub fn render(problem: &Problem, plan: Option<&Trajectory>) -> String {
+    draw(problem, plan, None)
+}
+
+/// The same seen from the side: from −y, x to the right and z up. Object goals are left out
+/// (they are regions of x and y).
+pub fn render_side(problem: &Problem, plan: Option<&Trajectory>) -> String {
+    let turn = Iso3::rotation(mopl_core::Vec3::new(-std::f64::consts::FRAC_PI_2, 0.0, 0.0));
+    draw(problem, plan, Some(turn))
+}
+
+/// The top view of the world turned by `turn` (none: the top view itself).
+fn draw(problem: &Problem, plan: Option<&Trajectory>, turn: Option<Iso3>) -> String {
+    let side = turn.is_some();
+    let turn = turn.unwrap_or_else(Iso3::identity);
     let obstacles: Vec<(String, Footprint)> = problem
         .world
         .obstacles()
-        .map(|(n, p, s)| (n.to_owned(), Footprint::of(s, p)))
+        .map(|(n, p, s)| (n.to_owned(), Footprint::of(s, &(turn * p))))
         .collect();
     let object_at = |poses: &[mopl_core::ObjectPose]| -> Vec<Footprint> {
         problem
             .objects
             .iter()
             .zip(poses)
-            .map(|(o, p)| Footprint::of(&o.shape, &p.isometry()))
+            .map(|(o, p)| Footprint::of(&o.shape, &(turn * p.isometry())))
             .collect()
     };
     let starts = object_at(&problem.start.objects);
@@ -149,6 +169,7 @@ pub fn render(problem: &Problem, plan: Option<&Trajectory>) -> String {
         .map(|c| object_at(&c.objects))
         .unwrap_or_default();
     let goals: Vec<Footprint> = (0..problem.objects.len())
+        .filter(|_| !side)
         .filter_map(|i| goal_footprint(problem, i))
         .collect();
     let mut link_poses = vec![Iso3::identity(); problem.robot.links().len()];
@@ -163,20 +184,23 @@ pub fn render(problem: &Problem, plan: Option<&Trajectory>) -> String {
         .flat_map(|(l, lp)| {
             l.shapes
                 .iter()
-                .map(move |(p, s)| Footprint::of(s, &(lp * p)))
+                .map(move |(p, s)| Footprint::of(s, &(turn * lp * p)))
         })
         .collect();
-    let paths = plan.map(|p| tool_paths(problem, p)).unwrap_or_default();
+    let paths = plan
+        .map(|p| tool_paths(problem, p, &turn))
+        .unwrap_or_default();
+    // From the side a support is its x range at the height of the centres it holds.
     let supports: Vec<Footprint> = problem
         .supports
         .iter()
         .map(|s| {
-            Footprint::Polygon(vec![
-                (s.x.0, s.y.0),
-                (s.x.1, s.y.0),
-                (s.x.1, s.y.1),
-                (s.x.0, s.y.1),
-            ])
+            let (y0, y1) = if side {
+                (s.z - 0.004, s.z + 0.004)
+            } else {
+                s.y
+            };
+            Footprint::Polygon(vec![(s.x.0, y0), (s.x.1, y0), (s.x.1, y1), (s.x.0, y1)])
         })
         .collect();
 
@@ -213,7 +237,7 @@ pub fn render(problem: &Problem, plan: Option<&Trajectory>) -> String {
     };
     let (draw_w, draw_h) = (w * view.scale, h * view.scale);
     let width = draw_w + 2.0 * PAD + LEGEND_W;
-    let height = (draw_h + 2.0 * PAD + 40.0).max(300.0);
+    let height = (draw_h + 2.0 * PAD + 56.0).max(300.0);
 
     let mut s = String::new();
     let _ = writeln!(
@@ -282,7 +306,7 @@ pub fn render(problem: &Problem, plan: Option<&Trajectory>) -> String {
             .into_iter()
             .chain(plan.segments.iter().flat_map(|s| &s.waypoints[1..]));
         for c in vertices {
-            let t = robot.tool_pose(&c.robot).translation.vector;
+            let t = turn * robot.tool_pose(&c.robot).translation.vector;
             let _ = writeln!(
                 s,
                 "<circle cx=\"{:.2}\" cy=\"{:.2}\" r=\"2.5\" fill=\"black\"/>",
@@ -292,21 +316,23 @@ pub fn render(problem: &Problem, plan: Option<&Trajectory>) -> String {
         }
     }
     legend(&mut s, &view, draw_w, draw_h, w.max(h));
-    // A caption as under Fig. 7 of the paper.
+    // A caption as under Fig. 7 of the paper, a line under the scale bar so that a narrow
+    // drawing does not put one over the other.
+    let seen = if side { " (seen from the side)" } else { "" };
     let caption = match plan {
         Some(p) => format!(
-            "{}: {} path vertices, tool path {:.2} m",
+            "{}{seen}: {} path vertices, tool path {:.2} m",
             problem.name,
             p.vertex_count(),
             p.tool_length(&*problem.robot, problem.resolution)
         ),
-        None => format!("{}: no plan", problem.name),
+        None => format!("{}{seen}: no plan", problem.name),
     };
     let _ = writeln!(
         s,
         "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"end\">{}</text>",
         PAD + draw_w,
-        draw_h + PAD + 29.0,
+        draw_h + PAD + 45.0,
         escape(&caption)
     );
     s.push_str("</svg>\n");
@@ -523,6 +549,36 @@ mod tests {
         let svg = render(&p, None);
         assert_eq!(svg.matches("<path ").count(), 0);
         assert!(svg.contains("<polygon"), "the obstacle is drawn");
+    }
+
+    #[test]
+    fn the_side_view_shows_heights_and_leaves_the_goals_out() {
+        let p = problem();
+        let t = plan(&p);
+        let side = render_side(&p, Some(&t));
+        assert!(side.starts_with("<svg") && side.trim_end().ends_with("</svg>"));
+        assert_eq!(side.matches("<path ").count(), t.segments.len());
+        let dashes = |svg: &str| svg.matches("stroke-dasharray").count();
+        let top = render(&p, Some(&t));
+        assert_eq!(
+            dashes(&side),
+            dashes(&top) - 1,
+            "the one goal outline is left out"
+        );
+        assert!(side.contains("(seen from the side): 5 path vertices"));
+        // The planar robot's tool stays at its body's height, 0.5 m: every path vertex is on
+        // one SVG row, that of the floor's support line at the same height.
+        let rows: std::collections::BTreeSet<&str> = side
+            .match_indices("<circle cx=\"")
+            .filter(|(at, _)| side[*at..].contains("fill=\"black\"/>"))
+            .filter_map(|(at, _)| side[at..].split("cy=\"").nth(1)?.split('"').next())
+            .collect();
+        assert_eq!(
+            rows.len(),
+            2,
+            "the vertices' row and the legend dot's: {rows:?}"
+        );
+        assert_ne!(side, top);
     }
 
     #[test]
