@@ -1,6 +1,7 @@
 //! The 3-D player page in a real browser: headless Chromium, with the network shut off, opens the
-//! page `mopl plan --html` writes, draws its first frame, and shows the robot at two times of
-//! the plan; the screenshots must not be blank, must differ, and the page must log no error.
+//! page `mopl plan --html` writes, draws its first frame, and shows the plan at two times; the
+//! screenshots must not be blank, the bodies alone (`#…&bare`: no path, no controls, no text)
+//! must differ between the two times, and the page must log no error and fetch nothing.
 //!
 //! Chromium is Debian's `chromium` package (`.ci/run` installs it and sets
 //! `MOPL_REQUIRE_BROWSER`, so that CI cannot skip this). Elsewhere the test says it is skipped
@@ -175,52 +176,47 @@ fn check_player(browser: &Path, scenario: &str, dir: &Path) {
         run.stderr
     );
 
-    // Two times of the animation: a picture each, not blank, and the robot has moved.
-    let shots: Vec<PathBuf> = ["0.25", "0.75"]
-        .iter()
-        .map(|t| {
-            let shot = dir.join(format!("{scenario}-{t}.png"));
-            let run = open(
-                browser,
-                &profile,
-                &page,
-                &format!("t={t}"),
-                &format!("--screenshot={}", shot.display()),
-            );
-            assert!(
-                !run.stderr.contains("Uncaught"),
-                "{scenario} at {t}: {}",
-                run.stderr
-            );
-            shot
-        })
-        .collect();
-    let (a, w, h) = pixels(&shots[0]);
-    let (b, w2, h2) = pixels(&shots[1]);
-    assert_eq!((w, h), (w2, h2));
-    // The background is the commonest colour.
-    let mut counts = std::collections::HashMap::new();
-    for p in &a {
-        *counts.entry(*p).or_insert(0usize) += 1;
-    }
-    let background = counts
-        .into_iter()
-        .max_by_key(|&(p, n)| (n, p))
-        .map(|(p, _)| p)
-        .expect("pixels");
-    for (shot, px) in [(&shots[0], &a), (&shots[1], &b)] {
+    // Two times of the animation: a picture each, not blank; the same without the path and
+    // the controls, so that what differs between them is the robot and what it carries.
+    let shot = |t: &str, bare: &str| {
+        let path = dir.join(format!("{scenario}-{t}{bare}.png"));
+        let run = open(
+            browser,
+            &profile,
+            &page,
+            &format!("t={t}{bare}"),
+            &format!("--screenshot={}", path.display()),
+        );
+        assert!(!run.stderr.contains("Uncaught"), "{scenario} at {t}: {}", run.stderr);
+        let (px, w, h) = pixels(&path);
+        assert_eq!((w, h), (960, 640), "{}", path.display());
+        (path, px)
+    };
+    for t in ["0.25", "0.75"] {
+        let (path, px) = shot(t, "");
+        // The background is the commonest colour.
+        let mut counts = std::collections::HashMap::new();
+        for p in &px {
+            *counts.entry(*p).or_insert(0usize) += 1;
+        }
+        let (background, _) = counts
+            .into_iter()
+            .max_by_key(|&(p, n)| (n, p))
+            .expect("pixels");
         let drawn = px.iter().filter(|p| **p != background).count();
         assert!(
             drawn * 20 > px.len(),
             "{}: only {drawn} of {} pixels differ from the background",
-            shot.display(),
+            path.display(),
             px.len()
         );
     }
-    let changed = a.iter().zip(&b).filter(|(p, q)| p != q).count();
+    let (_, a) = shot("0.25", "&bare");
+    let (_, b) = shot("0.75", "&bare");
+    let moved = a.iter().zip(&b).filter(|(p, q)| p != q).count();
     assert!(
-        changed * 500 > a.len(),
-        "{scenario}: the frames at 25 % and 75 % differ in {changed} pixels only"
+        moved * 200 > a.len(),
+        "{scenario}: the bodies at 25 % and 75 % differ in {moved} pixels only"
     );
 }
 

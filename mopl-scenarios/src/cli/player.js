@@ -155,7 +155,10 @@
         const nn = Math.hypot(nx, ny, nz) * ln;
         const s = nn > 0 ? Math.abs(nx * light[0] + ny * light[1] + nz * light[2]) / nn : 1;
         depth[t] = Math.max(proj[a + 2], proj[c + 2], proj[d + 2]) + proj[a + 2] + proj[c + 2] + proj[d + 2];
-        screen.set([proj[a], proj[a + 1], proj[c], proj[c + 1], proj[d], proj[d + 1]], 6 * t);
+        const o = 6 * t;
+        screen[o] = proj[a]; screen[o + 1] = proj[a + 1];
+        screen[o + 2] = proj[c]; screen[o + 3] = proj[c + 1];
+        screen[o + 4] = proj[d]; screen[o + 5] = proj[d + 1];
         colour[t] = b.shades[Math.min(SHADES - 1, Math.floor(s * SHADES))];
         order[t] = t;
         t++;
@@ -213,8 +216,16 @@
 
   // ---- Playback ------------------------------------------------------------------------
   let time = 0, playing = count > 1, speed = 1, last = null, dirty = true;
+  // `#t=0.4`: open paused 40 % of the way; `&bare`: the bodies alone, without the path, the
+  // controls and the text (for comparing frames).
   const hash = /(?:^|[#&])t=([0-9.]+)/.exec(location.hash);
   if (hash) { time = Math.min(1, parseFloat(hash[1])) * duration; playing = false; }
+  const bare = /(?:^|[#&])bare(?:&|$)/.test(location.hash);
+  if (bare) {
+    ["hud", "title", "help", "legend"].forEach(function (id) {
+      document.getElementById(id).style.display = "none";
+    });
+  }
   const play = document.getElementById("play"), scrub = document.getElementById("scrub");
   const speedBox = document.getElementById("speed"), label = document.getElementById("label");
 
@@ -249,8 +260,7 @@
     ctx.fillRect(0, 0, w, h);
     grid();
     meshes(frame);
-    supports();
-    path(frame);
+    if (!bare) { supports(); path(frame); }
     hud(frame);
     const root = document.documentElement.dataset;
     root.frame = String(frame);
