@@ -102,6 +102,9 @@ enum Command {
         /// scenes, into this SVG file.
         #[arg(long, value_name = "SIDE.svg")]
         side_svg: Option<PathBuf>,
+        /// Record the plan for the Rerun viewer into this file (needs the `rerun` feature).
+        #[arg(long, value_name = "PLAN.rrd")]
+        rrd: Option<PathBuf>,
         /// Query this RMR* roadmap (from `mopl roadmap`) instead of building one.
         #[arg(long, value_name = "ROADMAP.json")]
         roadmap: Option<PathBuf>,
@@ -133,6 +136,9 @@ enum Command {
         /// Draw them seen from the side (x to the right, z up) into this SVG file.
         #[arg(long, value_name = "SIDE.svg")]
         side_svg: Option<PathBuf>,
+        /// Record the plan for the Rerun viewer into this file (needs the `rerun` feature).
+        #[arg(long, value_name = "PLAN.rrd")]
+        rrd: Option<PathBuf>,
     },
     /// Checks a plan file against a scenario with the independent validator.
     Validate {
@@ -204,6 +210,7 @@ fn main() -> ExitCode {
             svg,
             html,
             side_svg,
+            rrd,
             roadmap,
         } => cli::commands::plan(&cli::commands::PlanArgs {
             scenario,
@@ -214,6 +221,7 @@ fn main() -> ExitCode {
                 svg,
                 side_svg,
                 html,
+                rrd,
             },
             roadmap,
         }),
@@ -223,6 +231,7 @@ fn main() -> ExitCode {
             html,
             svg,
             side_svg,
+            rrd,
         } => cli::commands::view(
             &scenario,
             &plan,
@@ -230,6 +239,7 @@ fn main() -> ExitCode {
                 svg,
                 side_svg,
                 html,
+                rrd,
             },
         ),
         Command::Roadmap {

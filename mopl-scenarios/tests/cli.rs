@@ -154,6 +154,17 @@ fn a_planned_path_is_valid() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// Without the `rerun` feature, `--rrd` is refused before any planning, saying how to build it.
+#[cfg(not(feature = "rerun"))]
+#[test]
+fn a_recording_without_the_rerun_feature_is_refused_before_planning() {
+    let o = mopl(&["plan", "mobile_blocked", "--rrd", "never-written.rrd"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--features rerun"), "{}", stderr(&o));
+    assert!(stdout(&o).is_empty(), "it planned: {}", stdout(&o));
+    assert!(!std::path::Path::new("never-written.rrd").exists());
+}
+
 #[test]
 fn a_benchmark_draws_its_times_lengths_and_success() {
     let dir = temp_dir("bench-svg");

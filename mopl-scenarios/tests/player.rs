@@ -187,7 +187,11 @@ fn check_player(browser: &Path, scenario: &str, dir: &Path) {
             &format!("t={t}{bare}"),
             &format!("--screenshot={}", path.display()),
         );
-        assert!(!run.stderr.contains("Uncaught"), "{scenario} at {t}: {}", run.stderr);
+        assert!(
+            !run.stderr.contains("Uncaught"),
+            "{scenario} at {t}: {}",
+            run.stderr
+        );
         let (px, w, h) = pixels(&path);
         assert_eq!((w, h), (960, 640), "{}", path.display());
         (path, px)

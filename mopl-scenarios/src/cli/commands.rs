@@ -7,7 +7,9 @@ use std::process::ExitCode;
 use std::time::Duration;
 
 use mopl_core::validate::{ValidationOptions, validate as check};
-use mopl_core::{Outcome, OutcomeKind, PlanContext, PlanStats, Planner, Termination, Trajectory};
+use mopl_core::{
+    Outcome, OutcomeKind, PlanContext, PlanStats, Planner, Problem, Termination, Trajectory,
+};
 use mopl_planners::rmr::{RmrStar, RmrStarParams, Roadmap};
 use mopl_scenarios::roadmap_file::read_roadmap;
 use mopl_scenarios::{Built, Params, Registry, Scenario};
@@ -218,6 +220,7 @@ pub struct PlanArgs {
 
 /// `mopl plan`: exit 0 with a plan, 1 without.
 pub fn plan(a: &PlanArgs) -> Result<ExitCode, Failure> {
+    a.pictures.available()?;
     let mut loaded = Loaded::new(&a.scenario)?;
     if let Some(path) = &a.roadmap {
         loaded = loaded.with_roadmap(path)?;
@@ -270,11 +273,13 @@ pub struct Pictures {
     pub side_svg: Option<PathBuf>,
     /// The 3-D player page (HTML).
     pub html: Option<PathBuf>,
+    /// A recording for the Rerun viewer (feature `rerun`).
+    pub rrd: Option<PathBuf>,
 }
 
 impl Pictures {
     fn none(&self) -> bool {
-        self.svg.is_none() && self.side_svg.is_none() && self.html.is_none()
+        self.svg.is_none() && self.side_svg.is_none() && self.html.is_none() && self.rrd.is_none()
     }
 
     /// Writes those asked for; `title` heads the player page.
@@ -286,7 +291,40 @@ impl Pictures {
         })?;
         save(&self.html, "player", || {
             player::render(problem, plan, title)
-        })
+        })?;
+        self.record(problem, plan, title)
+    }
+
+    #[cfg(feature = "rerun")]
+    fn record(
+        &self,
+        problem: &Problem,
+        plan: Option<&Trajectory>,
+        title: &str,
+    ) -> Result<(), Failure> {
+        if let Some(path) = &self.rrd {
+            super::rrd::record(&player::scene(problem, plan, title), path)?;
+            say!("recording written to {}", path.display());
+        }
+        Ok(())
+    }
+
+    #[cfg(not(feature = "rerun"))]
+    fn record(&self, _: &Problem, _: Option<&Trajectory>, _: &str) -> Result<(), Failure> {
+        Ok(())
+    }
+
+    /// Can this build write them all? Without the `rerun` feature a recording asked for is a
+    /// clear error, before any planning.
+    fn available(&self) -> Result<(), Failure> {
+        match &self.rrd {
+            Some(path) if cfg!(not(feature = "rerun")) => Err(format!(
+                "{}: this mopl was built without Rerun support; build it with \
+                 `cargo build --release -p mopl-scenarios --features rerun`",
+                path.display()
+            )),
+            _ => Ok(()),
+        }
     }
 }
 
@@ -303,9 +341,11 @@ fn save(path: &Option<PathBuf>, what: &str, make: impl FnOnce() -> String) -> Re
 /// `mopl view`: draws a saved plan into the pictures asked for (after validating it, so that a
 /// picture never shows a plan the scenario does not accept without saying so).
 pub fn view(scenario: &str, plan_path: &Path, pictures: &Pictures) -> Result<ExitCode, Failure> {
+    pictures.available()?;
     if pictures.none() {
         return Err(
-            "nothing to draw: give --html PLAYER.html, --svg PICTURE.svg or --side-svg SIDE.svg"
+            "nothing to draw: give --html PLAYER.html, --svg PICTURE.svg, --side-svg SIDE.svg \
+             or --rrd PLAN.rrd"
                 .into(),
         );
     }

@@ -13,6 +13,8 @@ pub mod player;
 pub mod report;
 pub mod rmr_report;
 pub mod roadmap;
+#[cfg(feature = "rerun")]
+pub mod rrd;
 pub mod stats;
 pub mod svg;
 

@@ -7,6 +7,8 @@
 use mopl_core::{Config, Contact, Iso3, PrimitiveKind, Problem, Shape, Trajectory};
 use serde::Serialize;
 
+use super::chart::escape;
+
 /// The page's markup and style, with `{{TITLE}}`, `{{DATA}}` and `{{SCRIPT}}` to fill.
 const TEMPLATE: &str = include_str!("player.html");
 /// The player itself.
@@ -23,63 +25,63 @@ const ROUND: u32 = 20;
 
 /// A triangle mesh, stored once: vertices (x, y, z flat) and triangles (index triples, flat).
 #[derive(Serialize)]
-struct Mesh {
-    v: Vec<f64>,
-    f: Vec<u32>,
+pub(crate) struct Mesh {
+    pub(crate) v: Vec<f64>,
+    pub(crate) f: Vec<u32>,
 }
 
 /// A body drawn: a mesh, a colour, and either a fixed pose or a track (its pose per frame).
 #[derive(Serialize)]
-struct Body {
-    name: String,
-    kind: &'static str,
-    mesh: usize,
-    color: &'static str,
+pub(crate) struct Body {
+    pub(crate) name: String,
+    pub(crate) kind: &'static str,
+    pub(crate) mesh: usize,
+    pub(crate) color: &'static str,
     /// Fixed bodies: x, y, z, qx, qy, qz, qw.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pose: Option<[f64; 7]>,
+    pub(crate) pose: Option<[f64; 7]>,
     /// Moving bodies: the index of their pose within each frame.
     #[serde(skip_serializing_if = "Option::is_none")]
-    track: Option<usize>,
+    pub(crate) track: Option<usize>,
 }
 
 /// A support region of object centres: x and y ranges at height z.
 #[derive(Serialize)]
-struct Region {
-    name: String,
-    x: [f64; 2],
-    y: [f64; 2],
-    z: f64,
+pub(crate) struct Region {
+    pub(crate) name: String,
+    pub(crate) x: [f64; 2],
+    pub(crate) y: [f64; 2],
+    pub(crate) z: f64,
 }
 
 /// What a segment of the plan is, for the label and the path's colour.
 #[derive(Serialize)]
-struct SegmentInfo {
-    primitive: String,
-    kind: &'static str,
-    contact: String,
+pub(crate) struct SegmentInfo {
+    pub(crate) primitive: String,
+    pub(crate) kind: &'static str,
+    pub(crate) contact: String,
 }
 
 /// The frames: time (s at 1×), segment, the tracked bodies' poses (7 numbers each, flat), and
 /// the tool's position (flat).
 #[derive(Serialize, Default)]
-struct Frames {
-    t: Vec<f64>,
-    segment: Vec<usize>,
-    poses: Vec<f64>,
-    tool: Vec<f64>,
+pub(crate) struct Frames {
+    pub(crate) t: Vec<f64>,
+    pub(crate) segment: Vec<usize>,
+    pub(crate) poses: Vec<f64>,
+    pub(crate) tool: Vec<f64>,
 }
 
 /// Everything the page shows.
 #[derive(Serialize)]
-struct Data {
-    title: String,
-    meshes: Vec<Mesh>,
-    bodies: Vec<Body>,
-    tracks: usize,
-    supports: Vec<Region>,
-    segments: Vec<SegmentInfo>,
-    frames: Frames,
+pub(crate) struct Data {
+    pub(crate) title: String,
+    pub(crate) meshes: Vec<Mesh>,
+    pub(crate) bodies: Vec<Body>,
+    pub(crate) tracks: usize,
+    pub(crate) supports: Vec<Region>,
+    pub(crate) segments: Vec<SegmentInfo>,
+    pub(crate) frames: Frames,
 }
 
 const OBSTACLE: &str = "#9a9a9a";
@@ -148,6 +150,19 @@ fn sample(plan: &Trajectory, problem: &Problem, step: f64) -> Vec<(f64, usize, C
 
 /// The player page for `problem` and, when there is one, `plan`; `title` heads it.
 pub fn render(problem: &Problem, plan: Option<&Trajectory>, title: &str) -> String {
+    let data = scene(problem, plan, title);
+    // Inside a script element only "</" could end it early.
+    let json = serde_json::to_string(&data)
+        .expect("the player's data are plain numbers and strings")
+        .replace("</", "<\\/");
+    TEMPLATE
+        .replace("{{TITLE}}", &escape(title))
+        .replace("{{SCRIPT}}", SCRIPT)
+        .replace("{{DATA}}", &json)
+}
+
+/// What the player shows of `problem` and `plan`: the meshes once, the bodies, and the frames.
+pub(crate) fn scene(problem: &Problem, plan: Option<&Trajectory>, title: &str) -> Data {
     let robot = &problem.robot;
     let mut meshes = Vec::new();
     let mut bodies = Vec::new();
@@ -230,7 +245,7 @@ pub fn render(problem: &Problem, plan: Option<&Trajectory>, title: &str) -> Stri
             })
             .collect()
     });
-    let data = Data {
+    Data {
         title: title.into(),
         meshes,
         bodies,
@@ -247,23 +262,7 @@ pub fn render(problem: &Problem, plan: Option<&Trajectory>, title: &str) -> Stri
             .collect(),
         segments,
         frames,
-    };
-    // Inside a script element only "</" could end it early.
-    let json = serde_json::to_string(&data)
-        .expect("the player's data are plain numbers and strings")
-        .replace("</", "<\\/");
-    TEMPLATE
-        .replace("{{TITLE}}", &escape(title))
-        .replace("{{SCRIPT}}", SCRIPT)
-        .replace("{{DATA}}", &json)
-}
-
-/// Escapes text for HTML.
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
+    }
 }
 
 #[cfg(test)]
