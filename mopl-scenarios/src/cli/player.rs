@@ -203,13 +203,23 @@ pub(crate) fn scene(problem: &Problem, plan: Option<&Trajectory>, title: &str) -
             track: Some(links.len() + i),
         });
     }
-    // Frames, at most MAX_FRAMES: the step grows for long plans.
-    let shown = match plan {
+    // Frames, at most MAX_FRAMES: the step grows for long plans, down to one frame per
+    // waypoint, which a plan of more waypoints than that keeps.
+    let shown = match plan.filter(|p| !p.segments.is_empty()) {
         Some(p) => {
-            let mut step = STEP;
+            let pairs: usize = p
+                .segments
+                .iter()
+                .map(|s| s.waypoints.len().saturating_sub(1))
+                .sum();
+            let mut step = if pairs >= MAX_FRAMES {
+                f64::INFINITY
+            } else {
+                STEP
+            };
             loop {
                 let s = sample(p, problem, step);
-                if s.len() <= MAX_FRAMES {
+                if s.len() <= MAX_FRAMES || step.is_infinite() {
                     break s;
                 }
                 step *= s.len() as f64 / MAX_FRAMES as f64 * 1.05;
@@ -373,6 +383,19 @@ mod tests {
         let d = data(&render(&p, Some(&plan), "t"));
         let n = numbers(&d["frames"]["t"]).len();
         assert!((2..=MAX_FRAMES).contains(&n), "{n} frames");
+    }
+
+    #[test]
+    fn a_plan_of_more_waypoints_than_frames_keeps_one_frame_per_waypoint() {
+        let p = problem("kuka_table");
+        let mut q = p.start.robot.clone();
+        q[0] += 0.01;
+        let plan = back_and_forth(&p, q, MAX_FRAMES + 10);
+        let d = data(&render(&p, Some(&plan), "t"));
+        assert_eq!(numbers(&d["frames"]["t"]).len(), MAX_FRAMES + 11);
+        let empty = Trajectory { segments: vec![] };
+        let d = data(&render(&p, Some(&empty), "t"));
+        assert_eq!(numbers(&d["frames"]["t"]), vec![0.0]);
     }
 
     #[test]
