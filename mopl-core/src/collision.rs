@@ -140,13 +140,13 @@ impl Shape {
                 half_height,
             } => Capsule::new_y(*half_height, *radius).to_trimesh(n, n / 2),
             Shape::Convex { points } => {
+                if self.check().is_err() {
+                    return (Vec::new(), Vec::new());
+                }
                 let pts: Vec<PVec3> = points
                     .iter()
                     .map(|p| PVec3::new(p[0], p[1], p[2]))
                     .collect();
-                if self.check().is_err() {
-                    return (Vec::new(), Vec::new());
-                }
                 parry3d_f64::transformation::convex_hull(&pts)
             }
         };

@@ -168,10 +168,13 @@ fn draw(problem: &Problem, plan: Option<&Trajectory>, turn: Option<Iso3>) -> Str
         .and_then(Trajectory::end)
         .map(|c| object_at(&c.objects))
         .unwrap_or_default();
-    let goals: Vec<Footprint> = (0..problem.objects.len())
-        .filter(|_| !side)
-        .filter_map(|i| goal_footprint(problem, i))
-        .collect();
+    let goals: Vec<Footprint> = if side {
+        Vec::new()
+    } else {
+        (0..problem.objects.len())
+            .filter_map(|i| goal_footprint(problem, i))
+            .collect()
+    };
     let mut link_poses = vec![Iso3::identity(); problem.robot.links().len()];
     problem
         .robot
