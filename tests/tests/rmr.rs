@@ -326,6 +326,46 @@ fn searches_that_check_links_as_they_settle_find_the_lazy_rounds_cheapest_path()
     assert!(settling.checked > lazy.checked);
 }
 
+#[test]
+fn a_prepared_roadmap_finds_the_cost_its_queries_find_unprepared() {
+    // Prepared, a roadmap's query bounds come from its table of costs per placement;
+    // unprepared, or prepared for another transition cost, each query runs a Dijkstra of its
+    // own. Both are lower bounds of the same costs, so without post-processing the searches end
+    // at the same cost: the cheapest path over the edges found free.
+    let with = |transition_cost: f64| {
+        RmrStar::new(
+            "rmr_star",
+            RmrStarParams {
+                shortcuts: 0,
+                transition_cost,
+                ..planner(6).params().clone()
+            },
+        )
+        .expect("valid parameters")
+    };
+    for k in [1, 2] {
+        let b = task(k, 6);
+        let p = &b.problem;
+        let cost = |rmr: &RmrStar, roadmap: &mut mopl_planners::rmr::Roadmap| {
+            let found = rmr.query(p, roadmap, 1, None).expect("a query");
+            let plan = found.trajectory.as_ref().expect("solved");
+            mopl_core::validate(p, plan, &ValidationOptions::default()).expect("a valid plan");
+            found.cost.expect("a cost")
+        };
+        for c_t in [3.0, 1.5] {
+            let rmr = with(c_t);
+            let mut roadmap = rmr.build_roadmap(p, 1).expect("a roadmap");
+            let unprepared = cost(&rmr, &mut roadmap);
+            roadmap.prepare(3.0);
+            let prepared = cost(&rmr, &mut roadmap);
+            assert!(
+                (prepared - unprepared).abs() <= 1e-6 * unprepared,
+                "task {k}, C_t {c_t}: prepared {prepared}, unprepared {unprepared}"
+            );
+        }
+    }
+}
+
 /// The least clearance along a removed edge's straight motion, sampled finely.
 fn least_clearance(
     p: &mopl_core::Problem,

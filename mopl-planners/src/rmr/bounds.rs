@@ -5,83 +5,135 @@
 //! contact's transitions plus that transition's bound. Admissible and consistent (the joint
 //! distance obeys the triangle inequality and every motion is at least as long as the straight
 //! line).
+//!
+//! The bounds do not depend on the start, only on which placements are goals: the roadmap's
+//! [`Goalward`] table holds, per placement, every side's least cost to reach it (a Dijkstra per
+//! placement, once per roadmap), and a query's side bounds are the least over its goal
+//! placements. The query's own start contact and its docking transitions are bounded on top
+//! ([`Bounds::new`]).
 
+use std::cell::OnceCell;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
 use rayon::prelude::*;
 
-use super::roadmap::Transition;
+use super::roadmap::{Roadmap, Transition};
 
-/// One contact's transition sides, stored flat for the inner loops.
-#[derive(Default)]
-struct Sides {
-    /// Dense side indices, 2t + s.
+/// The transition sides grouped by contact, with what every Dijkstra over them shares.
+pub(crate) struct Layout {
+    dof: usize,
+    /// Per contact, where its sides start in the contact-major order (one more at the end).
+    offsets: Vec<usize>,
+    /// Per position, its side (2t + s).
     ids: Vec<u32>,
-    /// Their configurations, `dof` values each.
+    /// Per position, its configuration (`dof` values).
     qs: Vec<f64>,
-    /// The same by joint: joint j of every side, then joint j + 1. The Dijkstra's relaxation
-    /// measures one side's distance to all others, a loop the compiler vectorises this way.
+    /// Per contact, its sides' configurations by joint (joint 0 of every side, then joint 1):
+    /// the Dijkstra measures one side's distance to all others of its contact, a loop the
+    /// compiler vectorises this way. Contact c's are `dof * offsets[c]..dof * offsets[c + 1]`.
     columns: Vec<f64>,
-    /// Their bounds.
-    bound: Vec<f64>,
-    /// Per side: was its bound its own change of contact's (a source that relaxed the
-    /// contact)? The others' came from one of those plus the straight way from it, so no
-    /// configuration is nearer to the goal through them: [`Bounds::at`] looks at the sources
-    /// alone.
-    source: Vec<bool>,
-    /// Once built, the sources' bounds, ascending, and their configurations, `dof` each.
-    near_bound: Vec<f64>,
-    near_qs: Vec<f64>,
+    /// Per side 2t + s, its position.
+    pos: Vec<u32>,
+    /// Per transition, what a change of contact through it costs: C_t and the retreats.
+    switch: Vec<f64>,
 }
 
-impl Sides {
-    fn len(&self) -> usize {
-        self.ids.len()
-    }
-
-    fn q(&self, k: usize, dof: usize) -> &[f64] {
-        &self.qs[k * dof..(k + 1) * dof]
-    }
-
-    /// Fills `columns` from `qs`.
-    fn transpose(&mut self, dof: usize) {
-        let n = self.len();
-        self.columns = vec![0.0; n * dof];
-        for k in 0..n {
-            for j in 0..dof {
-                self.columns[j * n + k] = self.qs[k * dof + j];
+impl Layout {
+    /// The layout of `transitions` between `contacts` contacts.
+    pub(crate) fn new(transitions: &[Transition], contacts: usize, transition_cost: f64) -> Layout {
+        let dof = transitions.first().map_or(0, |t| t.q.len());
+        let mut count = vec![0usize; contacts + 1];
+        for tr in transitions {
+            for &c in &tr.contacts {
+                count[c as usize + 1] += 1;
             }
+        }
+        for c in 1..count.len() {
+            count[c] += count[c - 1];
+        }
+        let offsets = count;
+        let sides = 2 * transitions.len();
+        let (mut ids, mut pos) = (vec![0u32; sides], vec![0u32; sides]);
+        let mut qs = vec![0.0; sides * dof];
+        let mut fill = offsets.clone();
+        for (t, tr) in transitions.iter().enumerate() {
+            for s in 0..2 {
+                let c = tr.contacts[s] as usize;
+                let p = fill[c];
+                fill[c] += 1;
+                ids[p] = (2 * t + s) as u32;
+                pos[2 * t + s] = p as u32;
+                qs[p * dof..(p + 1) * dof].copy_from_slice(&tr.via[s]);
+            }
+        }
+        let mut columns = vec![0.0; sides * dof];
+        for c in 0..contacts {
+            let (a, n) = (offsets[c], offsets[c + 1] - offsets[c]);
+            for k in 0..n {
+                for j in 0..dof {
+                    columns[dof * a + j * n + k] = qs[(a + k) * dof + j];
+                }
+            }
+        }
+        Layout {
+            dof,
+            offsets,
+            ids,
+            qs,
+            columns,
+            pos,
+            switch: transitions
+                .iter()
+                .map(|tr| transition_cost + tr.inner())
+                .collect(),
         }
     }
 
-    /// Squared distances from side `p` to every side, into `out`.
-    fn squared_distances(&self, p: usize, dof: usize, out: &mut Vec<f64>) {
-        let n = self.len();
+    fn sides(&self) -> usize {
+        self.ids.len()
+    }
+
+    fn contacts(&self) -> usize {
+        self.offsets.len() - 1
+    }
+
+    fn range(&self, c: usize) -> std::ops::Range<usize> {
+        self.offsets[c]..self.offsets[c + 1]
+    }
+
+    /// Squared distances from position `p` of contact `c` to every side of `c`, into `out`.
+    fn squared_distances(&self, c: usize, p: usize, out: &mut Vec<f64>) {
+        let (a, n, dof) = (self.offsets[c], self.range(c).len(), self.dof);
+        let columns = &self.columns[dof * a..dof * (a + n)];
         out.clear();
         out.resize(n, 0.0);
         for j in 0..dof {
             let x = self.qs[p * dof + j];
-            for (s, y) in out.iter_mut().zip(&self.columns[j * n..(j + 1) * n]) {
+            for (s, y) in out.iter_mut().zip(&columns[j * n..(j + 1) * n]) {
                 *s += (x - y) * (x - y);
             }
         }
     }
 
-    /// Relaxes the contact from `sources` (bound, place), taken in ascending order; empties
-    /// them. The sides improved, as (side, new bound).
-    fn relax(&mut self, sources: &mut Vec<(f64, u32)>, dof: usize) -> Vec<(u32, f64)> {
+    /// Relaxes contact `c` (its bounds `bound`) from `sources` (bound, place in the contact),
+    /// taken in ascending order; empties them. The positions improved, with their new bounds.
+    fn relax(
+        &self,
+        c: usize,
+        bound: &mut [f64],
+        sources: &mut Vec<(f64, u32)>,
+        squared: &mut Vec<f64>,
+    ) -> Vec<(u32, f64)> {
         sources.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        let mut improved = vec![false; self.len()];
-        let mut squared = Vec::new();
+        let mut improved = vec![false; bound.len()];
         for &(v, p) in sources.iter() {
             // Improved within the contact since.
-            if v > self.bound[p as usize] {
+            if v > bound[p as usize] {
                 continue;
             }
-            self.source[p as usize] = true;
-            self.squared_distances(p as usize, dof, &mut squared);
-            for (k, (b, &s)) in self.bound.iter_mut().zip(&squared).enumerate() {
+            self.squared_distances(c, self.offsets[c] + p as usize, squared);
+            for (k, (b, &s)) in bound.iter_mut().zip(squared.iter()).enumerate() {
                 let limit = *b - v;
                 if limit > 0.0 && s < limit * limit {
                     *b = v + s.sqrt();
@@ -90,185 +142,664 @@ impl Sides {
             }
         }
         sources.clear();
-        (0..self.len())
+        let a = self.offsets[c] as u32;
+        (0..bound.len())
             .filter(|&k| improved[k])
-            .map(|k| (self.ids[k], self.bound[k]))
+            .map(|k| (a + k as u32, bound[k]))
             .collect()
     }
 
-    /// Lists the sources by ascending bound.
-    fn list_sources(&mut self, dof: usize) {
-        let mut order: Vec<usize> = (0..self.len()).filter(|&k| self.source[k]).collect();
-        order.sort_by(|&a, &b| self.bound[a].total_cmp(&self.bound[b]).then(a.cmp(&b)));
-        self.near_bound = order.iter().map(|&k| self.bound[k]).collect();
-        self.near_qs = order
-            .iter()
-            .flat_map(|&k| self.q(k, dof).to_vec())
+    /// Every side's least cost to reach a contact of `goal` (0 in them), per position:
+    /// Dijkstra over the sides, in windows as wide as the cheapest change of contact
+    /// (Δ-stepping). Only the sides whose bounds their changes of contact set enter the heap:
+    /// by the triangle inequality only they can improve their contact's others. A side
+    /// improved within its contact passes its bound on through its change of contact, which
+    /// costs at least Δ: the sources of a window are all known when it starts, and its
+    /// contacts are relaxed each by its sources in order (in parallel when `parallel`).
+    pub(crate) fn costs(&self, goal: &[bool], parallel: bool) -> Vec<f64> {
+        let contacts = self.contacts();
+        let mut bound = vec![f64::INFINITY; self.sides()];
+        for c in (0..contacts).filter(|&c| goal[c]) {
+            bound[self.range(c)].fill(0.0);
+        }
+        let delta = self.switch.iter().copied().fold(f64::INFINITY, f64::min);
+        let contact_of: Vec<u32> = (0..contacts)
+            .flat_map(|c| std::iter::repeat_n(c as u32, self.range(c).len()))
             .collect();
-        self.columns = Vec::new();
-    }
-}
-
-/// The bounds of one query.
-pub(crate) struct Bounds {
-    dof: usize,
-    nodes: usize,
-    contacts: Vec<Sides>,
-    /// Per side 2t + s: its contact and its place in that contact's `Sides`.
-    at: Vec<(u32, u32)>,
-    /// Per contact and node, the node's bound once asked for (NaN: not yet).
-    cache: Vec<Vec<f64>>,
-}
-
-/// Is the distance from `a` to `b` below `limit`? The distance if so. Stops summing once past
-/// the limit.
-fn within(a: &[f64], b: &[f64], limit: f64) -> Option<f64> {
-    let l2 = limit * limit;
-    let mut s = 0.0;
-    for (x, y) in a.iter().zip(b) {
-        s += (x - y) * (x - y);
-        if s >= l2 {
-            return None;
-        }
-    }
-    Some(s.sqrt())
-}
-
-impl Bounds {
-    /// The bounds for `transitions` between `goal.len()` contacts (`goal`: is the contact a goal
-    /// placement, bound 0), over a shared roadmap of `nodes` nodes: Dijkstra from the goal
-    /// contacts' sides.
-    pub(crate) fn new(
-        transitions: &[Transition],
-        goal: &[bool],
-        nodes: usize,
-        transition_cost: f64,
-    ) -> Bounds {
-        let dof = transitions.first().map_or(0, |t| t.q.len());
-        let mut contacts: Vec<Sides> = (0..goal.len()).map(|_| Sides::default()).collect();
-        // A change of contact through a transition: C_t and the retreats on either side.
-        let switch: Vec<f64> = transitions
-            .iter()
-            .map(|tr| transition_cost + tr.inner())
-            .collect();
-        let mut at = Vec::with_capacity(2 * transitions.len());
-        for (t, tr) in transitions.iter().enumerate() {
-            for s in 0..2 {
-                let c = tr.contacts[s] as usize;
-                let sides = &mut contacts[c];
-                at.push((c as u32, sides.ids.len() as u32));
-                sides.ids.push((2 * t + s) as u32);
-                sides.qs.extend_from_slice(&tr.via[s]);
-                sides.bound.push(if goal[c] { 0.0 } else { f64::INFINITY });
-                sides.source.push(false);
-            }
-        }
-        for (c, sides) in contacts.iter_mut().enumerate() {
-            if !goal[c] {
-                sides.transpose(dof);
-            }
-        }
-        // Dijkstra over the sides, in windows as wide as the cheapest change of contact (Δ-
-        // stepping). Only the sides whose bounds their changes of contact set (the sources)
-        // enter the heap: by the triangle inequality only they can improve their contact's
-        // others. A side improved within its contact passes its bound on through its change
-        // of contact, which costs at least Δ: the sources of a window are all known when it
-        // starts, and its contacts are relaxed in parallel, each by its sources in order.
-        let delta = switch.iter().copied().fold(f64::INFINITY, f64::min);
         // Bounds are never negative, so their bit patterns order as they do.
         let mut heap: BinaryHeap<Reverse<(u64, u32)>> = BinaryHeap::new();
-        let across = |i: usize, v: f64, contacts: &mut [Sides], heap: &mut BinaryHeap<_>| {
+        let across = |i: usize, v: f64, bound: &mut [f64], heap: &mut BinaryHeap<_>| {
             let j = i ^ 1;
-            let (cj, pj) = at[j];
-            let other = &mut contacts[cj as usize].bound[pj as usize];
-            let w = v + switch[i / 2];
-            if w < *other {
-                *other = w;
-                heap.push(Reverse((w.to_bits(), j as u32)));
+            let pj = self.pos[j] as usize;
+            let w = v + self.switch[i / 2];
+            if w < bound[pj] {
+                bound[pj] = w;
+                heap.push(Reverse((w.to_bits(), pj as u32)));
             }
         };
-        for i in 0..at.len() {
-            if goal[at[i].0 as usize] {
-                across(i, 0.0, &mut contacts, &mut heap);
+        for p in 0..self.sides() {
+            if goal[contact_of[p] as usize] {
+                across(self.ids[p] as usize, 0.0, &mut bound, &mut heap);
             }
         }
-        // Per contact, the window's sources (bound, place).
-        let mut window: Vec<Vec<(f64, u32)>> = vec![Vec::new(); contacts.len()];
+        // Per contact, the window's sources (bound, place in the contact).
+        let mut window: Vec<Vec<(f64, u32)>> = vec![Vec::new(); contacts];
+        let mut busy: Vec<usize> = Vec::new();
         while let Some(&Reverse((first, _))) = heap.peek() {
             let end = f64::from_bits(first) + delta;
-            while let Some(&Reverse((bits, i))) = heap.peek() {
+            while let Some(&Reverse((bits, p))) = heap.peek() {
                 let v = f64::from_bits(bits);
                 // [first, first + Δ), and at least the first when Δ is 0.
                 if v >= end && bits != first {
                     break;
                 }
                 heap.pop();
-                let (c, p) = at[i as usize];
-                if !goal[c as usize] && v <= contacts[c as usize].bound[p as usize] {
-                    window[c as usize].push((v, p));
+                let c = contact_of[p as usize] as usize;
+                if !goal[c] && v <= bound[p as usize] {
+                    if window[c].is_empty() {
+                        busy.push(c);
+                    }
+                    window[c].push((v, p - self.offsets[c] as u32));
                 }
             }
-            let improved: Vec<Vec<(u32, f64)>> = contacts
-                .par_iter_mut()
-                .zip(window.par_iter_mut())
-                .filter(|(_, sources)| !sources.is_empty())
-                .map(|(sides, sources)| sides.relax(sources, dof))
-                .collect();
-            for (id, b) in improved.into_iter().flatten() {
-                across(id as usize, b, &mut contacts, &mut heap);
+            busy.sort_unstable();
+            let improved: Vec<Vec<(u32, f64)>> = {
+                // The busy contacts' bounds, split off the whole.
+                let mut jobs = Vec::with_capacity(busy.len());
+                let (mut rest, mut at) = (&mut bound[..], 0);
+                let mut sources = window.iter_mut().enumerate();
+                for &c in &busy {
+                    let r = self.range(c);
+                    let (_, tail) = rest.split_at_mut(r.start - at);
+                    let (mine, tail) = tail.split_at_mut(r.len());
+                    (rest, at) = (tail, r.end);
+                    let list = sources.find(|(k, _)| *k == c).map(|(_, w)| w);
+                    jobs.push((c, mine, list.expect("a busy contact has sources")));
+                }
+                let relax = |(c, b, s): &mut (usize, &mut [f64], &mut Vec<(f64, u32)>)| {
+                    self.relax(*c, b, s, &mut Vec::new())
+                };
+                if parallel {
+                    jobs.par_iter_mut().map(relax).collect()
+                } else {
+                    jobs.iter_mut().map(relax).collect()
+                }
+            };
+            busy.clear();
+            for (p, b) in improved.into_iter().flatten() {
+                across(self.ids[p as usize] as usize, b, &mut bound, &mut heap);
             }
         }
-        for sides in &mut contacts {
-            sides.list_sources(dof);
+        bound
+    }
+}
+
+/// Per placement of a roadmap, every transition side's least cost to reach it (the sides'
+/// bounds were it the only goal placement): what a query's bounds are made of, whatever its
+/// start and goal region. One Dijkstra per placement, built once per roadmap and transition
+/// cost (in parallel, each the same whatever the threads).
+pub(crate) struct Goalward {
+    transition_cost: f64,
+    /// The roadmap's contacts when built.
+    contacts: usize,
+    layout: Layout,
+    /// Per contact, its row (placements only).
+    row: Vec<Option<u32>>,
+    /// Row r: every position's cost to reach the r-th placement, rounded down to `f32` (half
+    /// the memory; a lower bound stays one).
+    rows: Vec<f32>,
+}
+
+/// `x` rounded down to an `f32`.
+fn f32_below(x: f64) -> f32 {
+    let f = x as f32;
+    if f64::from(f) > x {
+        // Positive and finite here: the next float down.
+        f32::from_bits(f.to_bits() - 1)
+    } else {
+        f
+    }
+}
+
+impl Goalward {
+    /// The table of `roadmap` for changes of contact costing `transition_cost`.
+    pub(crate) fn new(roadmap: &Roadmap, transition_cost: f64) -> Goalward {
+        let contacts = roadmap.contacts.len();
+        let layout = Layout::new(&roadmap.transitions, contacts, transition_cost);
+        let placements: Vec<usize> = (0..contacts)
+            .filter(|&c| roadmap.contacts[c].is_placed())
+            .collect();
+        let mut row = vec![None; contacts];
+        for (r, &c) in placements.iter().enumerate() {
+            row[c] = Some(r as u32);
         }
-        Bounds {
-            dof,
-            nodes,
-            cache: (0..goal.len()).map(|_| Vec::new()).collect(),
+        let rows: Vec<f32> = placements
+            .par_iter()
+            .flat_map_iter(|&p| {
+                let mut goal = vec![false; contacts];
+                goal[p] = true;
+                layout
+                    .costs(&goal, false)
+                    .into_iter()
+                    .map(f32_below)
+                    .collect::<Vec<_>>()
+            })
+            .collect();
+        Goalward {
+            transition_cost,
             contacts,
-            at,
+            layout,
+            row,
+            rows,
         }
+    }
+
+    /// Was it built for a roadmap of `contacts` contacts and `transitions` transitions, with
+    /// this transition cost?
+    pub(crate) fn fits(&self, contacts: usize, transitions: usize, transition_cost: f64) -> bool {
+        self.contacts == contacts
+            && self.layout.sides() == 2 * transitions
+            && self.transition_cost.to_bits() == transition_cost.to_bits()
+    }
+
+    /// Its memory, in bytes (the rows; the layout is as large as the transitions' retreats).
+    pub(crate) fn bytes(&self) -> usize {
+        4 * self.rows.len() + 16 * self.layout.qs.len()
+    }
+}
+
+/// Where a query's side bounds come from.
+enum Source<'a> {
+    /// The roadmap's table, and the rows of the goal placements.
+    Table(&'a Goalward, Vec<usize>),
+    /// A Dijkstra of this query's own (no table fits), per position.
+    Direct(Layout, Vec<f64>),
+}
+
+impl Source<'_> {
+    fn layout(&self) -> &Layout {
+        match self {
+            Source::Table(t, _) => &t.layout,
+            Source::Direct(l, _) => l,
+        }
+    }
+
+    /// The bound at position `p`.
+    fn at(&self, p: usize) -> f64 {
+        match self {
+            Source::Table(t, goal) => {
+                let w = t.layout.sides();
+                let v = goal
+                    .iter()
+                    .map(|&r| t.rows[r * w + p])
+                    .fold(f32::INFINITY, f32::min);
+                f64::from(v)
+            }
+            Source::Direct(_, b) => b[p],
+        }
+    }
+
+    /// The bounds of contact `c`'s positions.
+    fn contact(&self, c: usize) -> Vec<f64> {
+        let r = self.layout().range(c);
+        match self {
+            Source::Table(t, goal) => {
+                let w = t.layout.sides();
+                let mut v = vec![f32::INFINITY; r.len()];
+                for &g in goal {
+                    let row = &t.rows[g * w + r.start..g * w + r.end];
+                    for (a, &b) in v.iter_mut().zip(row) {
+                        *a = a.min(b);
+                    }
+                }
+                v.into_iter().map(f64::from).collect()
+            }
+            Source::Direct(_, b) => b[r].to_vec(),
+        }
+    }
+}
+
+/// One contact's sides that can lower a bound there (whose bounds their changes of contact
+/// set: another side's came from one of these and the straight way from it, so no
+/// configuration is nearer to the goal through it), by ascending bound, in blocks of
+/// [`LANES`] whose configurations are stored by joint: a block's distances are measured at
+/// once, a loop the compiler vectorises.
+struct Near {
+    /// Per side, its bound; the last block padded with infinite ones.
+    bound: Vec<f64>,
+    /// Per block, joint 0 of its sides, then joint 1, and so on.
+    columns: Vec<f64>,
+}
+
+/// Sides per block of [`Near`].
+const LANES: usize = 8;
+
+impl Near {
+    /// The sides `(bound, configuration)` as a list.
+    fn new(mut sides: Vec<(f64, &[f64])>) -> Near {
+        sides.retain(|s| s.0.is_finite());
+        sides.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let dof = sides.first().map_or(0, |s| s.1.len());
+        let blocks = sides.len().div_ceil(LANES);
+        let mut bound = vec![f64::INFINITY; blocks * LANES];
+        let mut columns = vec![0.0; blocks * LANES * dof];
+        for (k, (b, q)) in sides.iter().enumerate() {
+            let (block, lane) = (k / LANES, k % LANES);
+            bound[k] = *b;
+            for (j, &x) in q.iter().enumerate() {
+                columns[(block * dof + j) * LANES + lane] = x;
+            }
+        }
+        Near { bound, columns }
+    }
+
+    /// The cheapest straight way from `q` to one of the sides plus its bound, if below
+    /// `limit`.
+    fn below(&self, q: &[f64], limit: f64) -> Option<f64> {
+        let dof = q.len();
+        let mut best = limit;
+        let mut found = false;
+        for (bounds, columns) in self
+            .bound
+            .chunks_exact(LANES)
+            .zip(self.columns.chunks_exact(LANES * dof))
+        {
+            // Ascending bounds: no block after this one does better.
+            if bounds[0] >= best {
+                break;
+            }
+            let mut squared = [0.0; LANES];
+            for (x, column) in q.iter().zip(columns.chunks_exact(LANES)) {
+                for (s, y) in squared.iter_mut().zip(column) {
+                    *s += (x - y) * (x - y);
+                }
+            }
+            for (&b, &s) in bounds.iter().zip(&squared) {
+                let gap = best - b;
+                if gap > 0.0 && s < gap * gap {
+                    (best, found) = (b + s.sqrt(), true);
+                }
+            }
+        }
+        found.then_some(best)
+    }
+}
+
+/// The bounds are scaled down by this: the table's `f32` rounding and the sources' test could
+/// each leave a bound a few units in the last place of an `f32` above the exact one. Scaling
+/// keeps them consistent.
+const SCALE: f64 = 1.0 - 1e-6;
+
+/// A cost stretched by a hair, for rounding.
+fn widen(x: f64) -> f64 {
+    x * (1.0 + 1e-9) + 1e-9
+}
+
+/// The bounds of one query: its roadmap's contacts, then its start contact (the last) joined by
+/// its docking transitions (the last ones) to the roadmap's grasps.
+///
+/// A path that never enters the start contact costs at least its bound over the roadmap's
+/// transitions. One that does pays at least C_t to enter it and then at least H, the cheapest
+/// way out of it: a docking transition's change of contact and its grasp side's bound. So
+/// every vertex outside the start contact is bounded by the lesser of the two (a constant cap
+/// keeps the bounds consistent). In the start contact a vertex's bound is the cheapest
+/// straight way to a docking transition, its change of contact and its grasp side's bound,
+/// capped by the cheapest change of contact plus the cap, which keeps the changes of contact
+/// back out consistent.
+pub(crate) struct Bounds<'a> {
+    source: Source<'a>,
+    nodes: usize,
+    /// The roadmap's transitions; the docking transitions come after.
+    built: usize,
+    start_contact: usize,
+    /// Per roadmap contact, its [`Near`] sides, made when first asked for.
+    near: Vec<OnceCell<Near>>,
+    /// The start contact's.
+    start: Near,
+    /// Per docking transition: the bounds of its sides.
+    docking: Vec<[f64; 2]>,
+    /// The cap outside the start contact, and inside it.
+    cap: f64,
+    start_cap: f64,
+    /// Per contact and node, the node's bound once asked for (NaN: not yet).
+    cache: Vec<Vec<f64>>,
+}
+
+impl<'a> Bounds<'a> {
+    /// The bounds for `roadmap`, its last contact the start's and its transitions from
+    /// `built` on the start's docking ones (`goal`: is a contact a goal placement). From
+    /// `table` when it fits, else from a Dijkstra of the query's own.
+    pub(crate) fn new(
+        roadmap: &Roadmap,
+        table: Option<&'a Goalward>,
+        goal: &[bool],
+        built: usize,
+        transition_cost: f64,
+    ) -> Bounds<'a> {
+        let start_contact = roadmap.contacts.len() - 1;
+        let built_transitions = &roadmap.transitions[..built];
+        let source = match table {
+            Some(t) if t.fits(start_contact, built, transition_cost) => {
+                let rows = (0..start_contact)
+                    .filter(|&c| goal[c])
+                    .filter_map(|c| t.row[c].map(|r| r as usize))
+                    .collect();
+                Source::Table(t, rows)
+            }
+            _ => {
+                let layout = Layout::new(built_transitions, start_contact, transition_cost);
+                let costs = layout.costs(&goal[..start_contact], true);
+                Source::Direct(layout, costs)
+            }
+        };
+        let mut bounds = Bounds {
+            source,
+            nodes: roadmap.len(),
+            built,
+            start_contact,
+            near: (0..start_contact).map(|_| OnceCell::new()).collect(),
+            start: Near::new(Vec::new()),
+            docking: Vec::new(),
+            cap: f64::INFINITY,
+            start_cap: f64::INFINITY,
+            cache: (0..goal.len()).map(|_| Vec::new()).collect(),
+        };
+        // The docking transitions: their grasp sides' bounds over the roadmap (a), then H.
+        let docking = &roadmap.transitions[built..];
+        let grasp_side = |tr: &Transition| usize::from(tr.contacts[0] as usize == start_contact);
+        let exits: Vec<(f64, f64)> = docking
+            .iter()
+            .map(|tr| {
+                let g = grasp_side(tr);
+                let a = bounds.raw(tr.contacts[g] as usize, &tr.via[g], f64::INFINITY);
+                let switch = transition_cost + tr.inner();
+                (a, switch + a)
+            })
+            .collect();
+        let h = if goal[start_contact] {
+            0.0
+        } else {
+            exits.iter().map(|e| e.1).fold(f64::INFINITY, f64::min)
+        };
+        bounds.cap = transition_cost + h;
+        let cheapest = docking
+            .iter()
+            .map(|tr| transition_cost + tr.inner())
+            .fold(f64::INFINITY, f64::min);
+        bounds.start_cap = cheapest + bounds.cap;
+        bounds.start = Near::new(
+            docking
+                .iter()
+                .zip(&exits)
+                .map(|(tr, e)| (e.1, tr.via[1 - grasp_side(tr)].as_slice()))
+                .collect(),
+        );
+        bounds.docking = docking
+            .iter()
+            .zip(&exits)
+            .map(|(tr, e)| {
+                let g = grasp_side(tr);
+                let inside = bounds
+                    .start
+                    .below(&tr.via[1 - g], bounds.start_cap)
+                    .unwrap_or(bounds.start_cap);
+                let mut b = [0.0; 2];
+                (b[g], b[1 - g]) = (e.0.min(bounds.cap), inside);
+                b
+            })
+            .collect();
+        bounds
+    }
+
+    /// Contact `c`'s [`Near`] sides (a roadmap contact): those whose bound is their change of
+    /// contact's (within a hair, for the table's rounding).
+    fn near(&self, c: usize) -> &Near {
+        self.near[c].get_or_init(|| {
+            let layout = self.source.layout();
+            let bound = self.source.contact(c);
+            let start = layout.offsets[c];
+            let dof = layout.dof;
+            let sides = bound
+                .iter()
+                .enumerate()
+                .filter(|&(k, &b)| {
+                    let id = layout.ids[start + k] as usize;
+                    let across =
+                        layout.switch[id / 2] + self.source.at(layout.pos[id ^ 1] as usize);
+                    b >= across * (1.0 - 1e-6) - 1e-9
+                })
+                .map(|(k, &b)| (b, &layout.qs[(start + k) * dof..(start + k + 1) * dof]))
+                .collect();
+            Near::new(sides)
+        })
+    }
+
+    /// The unscaled bound at `q` in contact `c`, if below `limit` (`limit` otherwise, when
+    /// that is one of the caps).
+    fn raw(&self, c: usize, q: &[f64], limit: f64) -> f64 {
+        let (near, cap) = if c == self.start_contact {
+            (&self.start, self.start_cap)
+        } else {
+            (self.near(c), self.cap)
+        };
+        if limit >= cap {
+            return near.below(q, cap).unwrap_or(cap);
+        }
+        near.below(q, limit)
+            .unwrap_or_else(|| near.below(q, cap).unwrap_or(cap))
     }
 
     /// The bound of transition `t`'s side `s`.
     pub(crate) fn side(&self, t: u32, s: u8) -> f64 {
-        let (c, p) = self.at[2 * t as usize + s as usize];
-        self.contacts[c as usize].bound[p as usize]
+        let t = t as usize;
+        if t >= self.built {
+            return SCALE * self.docking[t - self.built][s as usize];
+        }
+        let layout = self.source.layout();
+        let b = self.source.at(layout.pos[2 * t + s as usize] as usize);
+        SCALE * b.min(self.cap)
     }
 
-    /// The bound at `q` in contact `c`: the cheapest straight way to one of its transitions plus
-    /// that transition's bound (infinite when none leads to the goal). `above`: a value known
-    /// to exceed it (a neighbour's bound plus the distance to it, the bounds being consistent),
+    /// The bound at `q` in contact `c`.
+    pub(crate) fn at(&self, c: usize, q: &[f64]) -> f64 {
+        SCALE * self.raw(c, q, f64::INFINITY)
+    }
+
+    /// The bound of node `n` (at `q`) in contact `c`, cached. `above`: a value known to
+    /// exceed it (a neighbour's bound plus the distance to it, the bounds being consistent),
     /// or infinity; it only prunes, the answer is the same.
-    pub(crate) fn at(&self, c: usize, q: &[f64], above: f64) -> f64 {
-        let sides = &self.contacts[c];
-        let dof = self.dof;
-        let mut best = above;
-        let mut found = false;
-        for (k, &b) in sides.near_bound.iter().enumerate() {
-            // Ascending bounds: none after this one does better.
-            if b >= best {
-                break;
-            }
-            if let Some(d) = within(q, &sides.near_qs[k * dof..(k + 1) * dof], best - b) {
-                (best, found) = (b + d, true);
-            }
-        }
-        if found || above == f64::INFINITY {
-            best
-        } else {
-            self.at(c, q, f64::INFINITY)
-        }
-    }
-
-    /// [`Bounds::at`] of node `n` (at `q`) in contact `c`, cached.
     pub(crate) fn node(&mut self, c: usize, n: usize, q: &[f64], above: f64) -> f64 {
         if self.cache[c].is_empty() {
             self.cache[c] = vec![f64::NAN; self.nodes];
         }
         if self.cache[c][n].is_nan() {
-            self.cache[c][n] = self.at(c, q, above);
+            let limit = if above.is_finite() {
+                widen(above / SCALE)
+            } else {
+                above
+            };
+            self.cache[c][n] = SCALE * self.raw(c, q, limit);
         }
         self.cache[c][n]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use mopl_core::space::joint_distance;
+    use mopl_core::{Iso3, ObjectPose, Rng};
+    use proptest::prelude::*;
+    use rand::{RngExt, SeedableRng};
+
+    use super::super::contact::ContactState;
+    use super::super::roadmap::Sizes;
+    use super::*;
+
+    const C_T: f64 = 0.7;
+
+    /// A random roadmap of `contacts` contacts (placements and grasps alternating) in 2-D
+    /// joint space, the last contact a start placement joined by the last `docking`
+    /// transitions; no nodes (the bounds need none).
+    fn instance(seed: u64) -> (Roadmap, Vec<bool>, usize) {
+        let mut rng = Rng::seed_from_u64(seed);
+        let contacts = rng.random_range(2..7usize) * 2;
+        let state = |c: usize| {
+            if c % 2 == 0 {
+                ContactState::Placed {
+                    pose: ObjectPose::new(c as f64, 0.0, 0.0, 0.0),
+                    support: 0,
+                }
+            } else {
+                ContactState::Held {
+                    grasp: Iso3::identity(),
+                }
+            }
+        };
+        let point = |rng: &mut Rng| vec![rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)];
+        let transition = |rng: &mut Rng, a: usize, b: usize| {
+            let q = point(rng);
+            // Retreats near the transition, sometimes none.
+            let via = [0, 1].map(|_| {
+                if rng.random_bool(0.2) {
+                    q.clone()
+                } else {
+                    q.iter().map(|x| x + rng.random_range(-0.2..0.2)).collect()
+                }
+            });
+            Transition {
+                q,
+                contacts: [a as u32, b as u32],
+                via,
+                links: [Vec::new(), Vec::new()],
+            }
+        };
+        let mut transitions = Vec::new();
+        for _ in 0..rng.random_range(0..25) {
+            let a = 2 * rng.random_range(0..contacts / 2);
+            let b = 2 * rng.random_range(0..contacts / 2) + 1;
+            transitions.push(transition(&mut rng, a, b));
+        }
+        let built = transitions.len();
+        for _ in 0..rng.random_range(0..6) {
+            let b = 2 * rng.random_range(0..contacts / 2) + 1;
+            transitions.push(transition(&mut rng, contacts, b));
+        }
+        let mut goal: Vec<bool> = (0..=contacts)
+            .map(|c| c % 2 == 0 && c < contacts && rng.random_bool(0.3))
+            .collect();
+        if rng.random_bool(0.1) {
+            goal[contacts] = true;
+        }
+        let roadmap = Roadmap {
+            scene: String::new(),
+            seed,
+            sizes: Sizes::sweep(1),
+            retreat: 0.0,
+            nodes: Vec::new(),
+            neighbours: Vec::new(),
+            contacts: (0..=contacts).map(state).collect(),
+            valid: vec![Vec::new(); contacts + 1],
+            transitions,
+            derived: Default::default(),
+        };
+        (roadmap, goal, built)
+    }
+
+    /// The relaxed graph's exact costs to the goal: Bellman–Ford over every side, each joined
+    /// straight to its contact's others and across its change of contact.
+    fn exact(roadmap: &Roadmap, goal: &[bool], transitions: usize) -> Vec<f64> {
+        let trs = &roadmap.transitions[..transitions];
+        let contact = |i: usize| trs[i / 2].contacts[i % 2] as usize;
+        let via = |i: usize| &trs[i / 2].via[i % 2];
+        let mut d: Vec<f64> = (0..2 * trs.len())
+            .map(|i| if goal[contact(i)] { 0.0 } else { f64::INFINITY })
+            .collect();
+        loop {
+            let mut changed = false;
+            for i in 0..d.len() {
+                let mut best = d[i];
+                best = best.min(d[i ^ 1] + C_T + trs[i / 2].inner());
+                for j in (0..d.len()).filter(|&j| contact(j) == contact(i)) {
+                    best = best.min(d[j] + joint_distance(via(i), via(j)));
+                }
+                if best < d[i] - 1e-12 {
+                    (d[i], changed) = (best, true);
+                }
+            }
+            if !changed {
+                return d;
+            }
+        }
+    }
+
+    fn close(a: f64, b: f64) -> bool {
+        (a.is_infinite() && b.is_infinite()) || (a - b).abs() <= 1e-6 * (1.0 + b.abs())
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(128))]
+
+        /// The Dijkstra finds the exact costs; the table's rows, least over the goal
+        /// placements, find them too (rounded down, within a hair).
+        #[test]
+        fn the_table_and_the_dijkstra_find_the_exact_costs(seed in any::<u64>()) {
+            let (mut roadmap, goal, built) = instance(seed);
+            roadmap.transitions.truncate(built);
+            roadmap.contacts.pop();
+            let n = roadmap.contacts.len();
+            let want = exact(&roadmap, &goal, built);
+            let layout = Layout::new(&roadmap.transitions, n, C_T);
+            let costs = layout.costs(&goal[..n], true);
+            let table = Goalward::new(&roadmap, C_T);
+            let rows = (0..n).filter(|&c| goal[c]).map(|c| table.row[c].unwrap() as usize).collect();
+            let source = Source::Table(&table, rows);
+            for (i, &w) in want.iter().enumerate() {
+                let p = layout.pos[i] as usize;
+                prop_assert!(close(costs[p], w), "side {i}: {} against {w}", costs[p]);
+                let t = source.at(p);
+                prop_assert!(t <= w && close(t, w), "side {i}: table {t}, exact {w}");
+            }
+        }
+
+        /// A query's bounds, with its start contact and docking transitions, from the table or
+        /// from its own Dijkstra: never above the exact relaxed costs, and consistent along
+        /// every edge of the relaxed graph (straight within a contact, across a change of
+        /// contact), at the sides and at points in the contacts.
+        #[test]
+        fn query_bounds_are_admissible_and_consistent(seed in any::<u64>(), table in any::<bool>()) {
+            let (roadmap, goal, built) = instance(seed);
+            let all = roadmap.transitions.len();
+            let want = exact(&roadmap, &goal, all);
+            roadmap.prepare(C_T);
+            let bounds = Bounds::new(&roadmap, table.then(|| roadmap.goalward()).flatten(), &goal, built, C_T);
+            let trs = &roadmap.transitions;
+            let contact = |i: usize| trs[i / 2].contacts[i % 2] as usize;
+            let via = |i: usize| trs[i / 2].via[i % 2].as_slice();
+            // The bounds as the search sees them: 0 in goal contacts.
+            let h = |i: usize| if goal[contact(i)] { 0.0 } else { bounds.side((i / 2) as u32, (i % 2) as u8) };
+            let slack = |x: f64| 1e-9 * (1.0 + x.abs());
+            for i in 0..2 * all {
+                prop_assert!(h(i) <= want[i] + slack(want[i]), "side {i}: {} above {}", h(i), want[i]);
+                let across = C_T + trs[i / 2].inner() + h(i ^ 1);
+                prop_assert!(h(i) <= across + slack(across), "side {i} across: {} > {across}", h(i));
+                for j in (0..2 * all).filter(|&j| contact(j) == contact(i)) {
+                    let straight = joint_distance(via(i), via(j)) + h(j);
+                    prop_assert!(h(i) <= straight + slack(straight), "sides {i}, {j}");
+                }
+            }
+            let mut rng = Rng::seed_from_u64(seed ^ 1);
+            for c in (0..roadmap.contacts.len()).filter(|&c| !goal[c]) {
+                let q = vec![rng.random_range(-1.2..1.2), rng.random_range(-1.2..1.2)];
+                let at = bounds.at(c, &q);
+                let mut truth = f64::INFINITY;
+                for j in (0..2 * all).filter(|&j| contact(j) == c) {
+                    let d = joint_distance(&q, via(j));
+                    truth = truth.min(d + want[j]);
+                    prop_assert!(at <= d + h(j) + slack(d + h(j)), "point in {c} against side {j}");
+                    prop_assert!(h(j) <= d + at + slack(d + at), "side {j} against point in {c}");
+                }
+                prop_assert!(at <= truth + slack(truth), "point in {c}: {at} above {truth}");
+            }
+        }
     }
 }

@@ -231,7 +231,10 @@ impl Planner for RmrStar {
             return failed(OutcomeKind::Exhausted, stats);
         };
         let mut roadmap = match &self.roadmap {
-            Some(r) => Roadmap::clone(r),
+            Some(r) => {
+                r.prepare(self.params.transition_cost);
+                Roadmap::clone(r)
+            }
             None => Roadmap::build(
                 problem,
                 &contacts,
@@ -240,6 +243,7 @@ impl Planner for RmrStar {
                 ctx.seed,
             ),
         };
+        roadmap.prepare(self.params.transition_cost);
         stats.roadmap_s = started.elapsed().as_secs_f64();
         let q0 = Instant::now();
         let result = query::query(

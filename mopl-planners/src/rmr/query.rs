@@ -16,7 +16,7 @@ use rand::RngExt;
 use super::bounds::Bounds;
 use super::contact::{ContactState, RigidContacts};
 use super::lpa::{self, Found, Lpa};
-use super::roadmap::{Roadmap, Stream, Transition, nearest, prm_star_k, stream};
+use super::roadmap::{Nodes, Roadmap, Stream, Transition, prm_star_k, stream};
 use crate::extend::Checker;
 
 /// A vertex of the search graph.
@@ -99,7 +99,7 @@ struct Graph<'r> {
     near_invalid: Vec<bool>,
     free: HashSet<(Vertex, Vertex)>,
     /// The search heuristic.
-    bounds: Bounds,
+    bounds: Bounds<'r>,
     /// Per shared roadmap node, the lengths of its edges (in `neighbours` order), once asked.
     lengths: Vec<OnceCell<Box<[f64]>>>,
 }
@@ -252,12 +252,10 @@ impl Graph<'_> {
         match v {
             Vertex::Side { t, s } => self.bounds.side(t, s),
             Vertex::Node { n, .. } => {
-                // Widened for rounding.
-                let above = near * (1.0 + 1e-9) + 1e-9;
                 let q = &self.roadmap.nodes[n as usize];
-                self.bounds.node(c as usize, n as usize, q, above)
+                self.bounds.node(c as usize, n as usize, q, near)
             }
-            _ => self.bounds.at(c as usize, q, f64::INFINITY),
+            _ => self.bounds.at(c as usize, q),
         }
     }
 
@@ -433,7 +431,14 @@ pub fn query(
     let docking = roadmap.connect_pairs(problem, contacts, &grasps, params.seed, Stream::Query);
     roadmap.transitions.extend(docking);
 
-    let outcome = search_and_build(problem, contacts, roadmap, params, sc, robot_goal);
+    let outcome = search_and_build(
+        problem,
+        contacts,
+        roadmap,
+        params,
+        (sc, n_transitions),
+        robot_goal,
+    );
     roadmap.contacts.truncate(n_contacts);
     roadmap.valid.truncate(n_contacts);
     roadmap.transitions.truncate(n_transitions);
@@ -445,7 +450,7 @@ fn search_and_build(
     contacts: &RigidContacts,
     roadmap: &Roadmap,
     params: &QueryParams,
-    sc: usize,
+    (sc, built): (usize, usize),
     robot_goal: Option<Vec<f64>>,
 ) -> QueryOutcome {
     let i = contacts.object();
@@ -462,23 +467,20 @@ fn search_and_build(
         }
     }
     let start = problem.start.robot.clone();
-    let start_links = nearest(&roadmap.nodes, &start, k, |n| roadmap.is_valid(sc, n));
+    let nodes = Nodes::new(&roadmap.nodes);
+    let start_links = nodes.nearest(&start, k, |n| roadmap.is_valid(sc, n));
     let goal_links = match &robot_goal {
         None => Vec::new(),
         Some(q) => (0..goal_contacts.len())
             .filter(|&c| goal_contacts[c])
-            .map(|c| {
-                (
-                    c as u32,
-                    nearest(&roadmap.nodes, q, k, |n| roadmap.is_valid(c, n)),
-                )
-            })
+            .map(|c| (c as u32, nodes.nearest(q, k, |n| roadmap.is_valid(c, n))))
             .collect(),
     };
     let bounds = Bounds::new(
-        &roadmap.transitions,
+        roadmap,
+        roadmap.goalward(),
         &goal_contacts,
-        roadmap.len(),
+        built,
         params.transition_cost,
     );
     let mut graph = Graph {

@@ -9,6 +9,8 @@
 //! the pair (a, b) — keyed by the seed, and results are gathered in index order, so the
 //! roadmap is the same bit for bit whatever the number of threads rayon runs.
 
+use std::sync::{Arc, OnceLock};
+
 use mopl_core::collision::CheckScope;
 use mopl_core::robot::{IkGoal, Orientation};
 use mopl_core::space::joint_distance;
@@ -18,6 +20,7 @@ use rand::SeedableRng;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use super::bounds::Goalward;
 use super::contact::{ContactState, RigidContacts, uniform};
 use crate::extend::Checker;
 
@@ -107,6 +110,30 @@ pub struct Roadmap {
     pub valid: Vec<Vec<u64>>,
     /// Sampled transitions between pairs of contacts.
     pub transitions: Vec<Transition>,
+    /// What queries derive from the rest ([`Roadmap::prepare`]); not saved, shared by clones.
+    #[serde(skip)]
+    pub(crate) derived: Derived,
+}
+
+/// A roadmap's derived table, made once and shared by its clones (a query's copy of a roadmap
+/// needs it as much as the roadmap does). Not part of the roadmap's value: two roadmaps equal
+/// in everything else are equal.
+#[derive(Clone, Default)]
+pub(crate) struct Derived(Arc<OnceLock<Goalward>>);
+
+impl PartialEq for Derived {
+    fn eq(&self, _: &Derived) -> bool {
+        true
+    }
+}
+
+impl std::fmt::Debug for Derived {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.0.get() {
+            Some(t) => write!(f, "prepared ({} bytes)", t.bytes()),
+            None => f.write_str("not prepared"),
+        }
+    }
 }
 
 /// What a roadmap depends on, as text: the robot (limits, link shapes, self-collision pairs,
@@ -185,22 +212,54 @@ fn pack(bits: &[bool]) -> Vec<u64> {
 }
 
 /// The `k` nodes nearest to `q` (joint-space Euclidean) among those `keep` accepts, nearest
-/// first, ties by index; linear scan (the roadmaps are a few thousand nodes).
+/// first, ties by index; linear scan (the roadmaps are a few thousand nodes, in 6 or more
+/// dimensions, where a tree saves little).
 pub fn nearest(nodes: &[Vec<f64>], q: &[f64], k: usize, keep: impl Fn(usize) -> bool) -> Vec<u32> {
-    let mut best: Vec<(f64, u32)> = Vec::with_capacity(k + 1);
-    for (i, n) in nodes.iter().enumerate() {
-        if !keep(i) {
-            continue;
+    Nodes::new(nodes).nearest(q, k, keep)
+}
+
+/// Nodes stored flat, `dof` values each, for [`Nodes::nearest`]'s scans.
+pub(crate) struct Nodes {
+    dof: usize,
+    flat: Vec<f64>,
+}
+
+impl Nodes {
+    /// The nodes, all of one length.
+    pub(crate) fn new(nodes: &[Vec<f64>]) -> Nodes {
+        Nodes {
+            dof: nodes.first().map_or(0, Vec::len),
+            flat: nodes.iter().flatten().copied().collect(),
         }
-        let d = joint_distance(n, q);
-        if best.len() == k && d >= best[k - 1].0 {
-            continue;
-        }
-        let at = best.partition_point(|(e, _)| *e <= d);
-        best.insert(at, (d, i as u32));
-        best.truncate(k);
     }
-    best.into_iter().map(|(_, i)| i).collect()
+
+    /// [`nearest`].
+    pub(crate) fn nearest(&self, q: &[f64], k: usize, keep: impl Fn(usize) -> bool) -> Vec<u32> {
+        // (distance, node, distance squared), nearest first.
+        let mut best: Vec<(f64, u32, f64)> = Vec::with_capacity(k + 1);
+        if k == 0 || self.dof == 0 {
+            return Vec::new();
+        }
+        // The k-th distance squared: a node farther is dropped before its square root.
+        let mut worst = f64::INFINITY;
+        for (i, n) in self.flat.chunks_exact(self.dof).enumerate() {
+            let s: f64 = n.iter().zip(q).map(|(x, y)| (x - y) * (x - y)).sum();
+            if s > worst || !keep(i) {
+                continue;
+            }
+            let d = s.sqrt();
+            if best.len() == k && d >= best[k - 1].0 {
+                continue;
+            }
+            let at = best.partition_point(|(e, ..)| *e <= d);
+            best.insert(at, (d, i as u32, s));
+            best.truncate(k);
+            if best.len() == k {
+                worst = best[k - 1].2;
+            }
+        }
+        best.into_iter().map(|(_, i, _)| i).collect()
+    }
 }
 
 impl Roadmap {
@@ -236,9 +295,10 @@ impl Roadmap {
             .flatten()
             .collect();
         let k = prm_star_k(nodes.len(), robot.dof());
+        let flat = Nodes::new(&nodes);
         let near: Vec<Vec<u32>> = (0..nodes.len())
             .into_par_iter()
-            .map(|i| nearest(&nodes, &nodes[i], k, |j| j != i))
+            .map(|i| flat.nearest(&nodes[i], k, |j| j != i))
             .collect();
         let neighbours = free_edges(problem, &nodes, &symmetric(&near), &empty);
 
@@ -268,6 +328,7 @@ impl Roadmap {
             contacts: sampled,
             valid,
             transitions: Vec::new(),
+            derived: Derived::default(),
         };
         let placed: Vec<usize> = (0..roadmap.contacts.len())
             .filter(|&c| roadmap.contacts[c].is_placed())
@@ -335,6 +396,36 @@ impl Roadmap {
         Ok(())
     }
 
+    /// Prepares the roadmap's queries for changes of contact costing `transition_cost`: per
+    /// placement, every transition side's least cost to reach it, which a query's bounds are
+    /// then made of (a Dijkstra per placement: a few seconds at n = 25, 4 bytes per side and
+    /// placement). A query of an unprepared roadmap, or of one prepared for another transition
+    /// cost, computes its bounds itself (tens of milliseconds). The first preparation holds
+    /// for the roadmap and its clones; the roadmap must not change after it. A roadmap that
+    /// does not hold together ([`Roadmap::check_whole`]) is left unprepared.
+    pub fn prepare(&self, transition_cost: f64) {
+        if self.derived.0.get().is_some() {
+            return;
+        }
+        let dof = self.transitions.first().map_or(0, |t| t.q.len());
+        let whole = self.transitions.iter().all(|t| {
+            t.contacts
+                .iter()
+                .all(|&c| (c as usize) < self.contacts.len())
+                && t.via.iter().all(|v| v.len() == dof)
+        });
+        if whole {
+            self.derived
+                .0
+                .get_or_init(|| Goalward::new(self, transition_cost));
+        }
+    }
+
+    /// The table [`Roadmap::prepare`] made, if it did.
+    pub(crate) fn goalward(&self) -> Option<&Goalward> {
+        self.derived.0.get()
+    }
+
     /// Number of nodes of the shared PRM*.
     pub fn len(&self) -> usize {
         self.nodes.len()
@@ -377,6 +468,7 @@ impl Roadmap {
     ) -> Vec<Transition> {
         let k = prm_star_k(self.nodes.len(), problem.robot.dof()).max(1);
         let tries = self.sizes.transitions;
+        let nodes = Nodes::new(&self.nodes);
         let links = || vec![Iso3::identity(); problem.robot.links().len()];
         pairs
             .par_iter()
@@ -394,10 +486,11 @@ impl Roadmap {
                                     .unwrap_or_else(|| q.clone())
                             });
                             let side = |s: usize, c: usize| {
-                                nearest(&self.nodes, &via[s], k, |n| self.is_valid(c, n))
+                                nodes.nearest(&via[s], k, |n| self.is_valid(c, n))
                             };
+                            let links = [side(0, a), side(1, b)];
                             out.push(Transition {
-                                links: [side(0, a), side(1, b)],
+                                links,
                                 via,
                                 q,
                                 contacts: [a as u32, b as u32],
