@@ -12,6 +12,7 @@ use std::time::Instant;
 use mopl_core::space::joint_distance;
 use mopl_core::{Config, PrimitiveKind, Problem, Rng, Segment, Trajectory};
 use rand::RngExt;
+use rayon::prelude::*;
 
 use super::bounds::Bounds;
 use super::contact::{ContactState, RigidContacts};
@@ -579,19 +580,24 @@ fn search_and_build(
         return out;
     };
     let mut runs = runs(&graph, &path);
-    let mut rng = stream(params.seed, Stream::Query, u64::MAX);
-    for run in &mut runs {
-        let sigma = roadmap.contacts[run.0 as usize];
-        shortcut(
-            problem,
-            contacts,
-            &mut checker,
-            &sigma,
-            &mut run.1,
-            params.shortcuts,
-            &mut rng,
-        );
-    }
+    // Each contact's run is simplified on its own (its ends stay), so the runs go in parallel,
+    // run k drawing from a stream of its own.
+    runs.par_iter_mut().enumerate().for_each_init(
+        || Checker::new(problem),
+        |checker, (k, run)| {
+            let sigma = roadmap.contacts[run.0 as usize];
+            let mut rng = stream(params.seed, Stream::Query, u64::MAX - k as u64);
+            shortcut(
+                problem,
+                contacts,
+                checker,
+                &sigma,
+                &mut run.1,
+                params.shortcuts,
+                &mut rng,
+            );
+        },
+    );
     let cost = runs_cost(&runs, params.transition_cost);
     out.trajectory = Some(trajectory(
         problem,
