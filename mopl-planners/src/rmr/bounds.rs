@@ -16,8 +16,10 @@ use std::cell::OnceCell;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
+use mopl_core::space::joint_distance;
 use rayon::prelude::*;
 
+use super::hops::{Hops, f32_below};
 use super::roadmap::{Roadmap, Transition};
 
 /// The transition sides grouped by contact, with what every Dijkstra over them shares.
@@ -37,6 +39,63 @@ pub(crate) struct Layout {
     pos: Vec<u32>,
     /// Per transition, what a change of contact through it costs: C_t and the retreats.
     switch: Vec<f64>,
+    /// With the shared roadmap's path lengths: per contact, the least length of a way between
+    /// each two of its sides, in place of the straight line ([`Inner`]).
+    inner: Option<Inner>,
+}
+
+/// Per contact, the least length of a way from each of its sides to each other: a link, a way
+/// over the shared roadmap ([`Hops`]) and a link again (sides join nothing else in a contact).
+/// At least the straight line, and much longer where the roadmap winds; not a metric (a way
+/// through a third side can be shorter), so the Dijkstra relaxes every side it improves.
+struct Inner {
+    /// Per contact, where its square of lengths starts (row by row, positions in the contact).
+    offsets: Vec<usize>,
+    /// The lengths, rounded to `f32`.
+    lengths: Vec<f32>,
+}
+
+impl Inner {
+    /// The lengths of `layout`'s contacts, each side's links given per position (`links(p)`:
+    /// node and length).
+    fn new<'l>(
+        layout: &Layout,
+        hops: &Hops,
+        links: impl Fn(usize) -> &'l [(u32, f32)] + Sync,
+    ) -> Inner {
+        let contacts = layout.contacts();
+        let mut offsets = vec![0];
+        for c in 0..contacts {
+            let k = layout.range(c).len();
+            offsets.push(offsets[c] + k * k);
+        }
+        let lengths = (0..contacts)
+            .into_par_iter()
+            .flat_map_iter(|c| {
+                let r = layout.range(c);
+                let k = r.len();
+                let mut out = vec![f32::INFINITY; k * k];
+                // From one side to every node: its links, then the roadmap.
+                let mut reach = vec![f32::INFINITY; hops.nodes()];
+                for (i, p) in r.clone().enumerate() {
+                    reach.fill(f32::INFINITY);
+                    for &(m, l) in links(p) {
+                        for (x, &h) in reach.iter_mut().zip(hops.from(m as usize)) {
+                            *x = x.min(h + l);
+                        }
+                    }
+                    for (j, p2) in r.clone().enumerate() {
+                        out[i * k + j] = links(p2)
+                            .iter()
+                            .map(|&(m, l)| reach[m as usize] + l)
+                            .fold(f32::INFINITY, f32::min);
+                    }
+                }
+                out
+            })
+            .collect();
+        Inner { offsets, lengths }
+    }
 }
 
 impl Layout {
@@ -87,6 +146,7 @@ impl Layout {
                 .iter()
                 .map(|tr| transition_cost + tr.inner())
                 .collect(),
+            inner: None,
         }
     }
 
@@ -127,6 +187,35 @@ impl Layout {
     ) -> Vec<(u32, f64)> {
         sources.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         let mut improved = vec![false; bound.len()];
+        if let Some(inner) = &self.inner {
+            // A Dijkstra within the contact: the lengths are no metric.
+            let k = bound.len();
+            let lengths = &inner.lengths[inner.offsets[c]..inner.offsets[c] + k * k];
+            let mut heap: BinaryHeap<Reverse<(u64, u32)>> = sources
+                .drain(..)
+                .map(|(v, p)| Reverse((v.to_bits(), p)))
+                .collect();
+            while let Some(Reverse((bits, p))) = heap.pop() {
+                let v = f64::from_bits(bits);
+                if v > bound[p as usize] {
+                    continue;
+                }
+                let row = &lengths[p as usize * k..(p as usize + 1) * k];
+                for (j, (b, &d)) in bound.iter_mut().zip(row).enumerate() {
+                    let w = v + f64::from(d);
+                    if w < *b {
+                        *b = w;
+                        improved[j] = true;
+                        heap.push(Reverse((w.to_bits(), j as u32)));
+                    }
+                }
+            }
+            let a = self.offsets[c] as u32;
+            return (0..k)
+                .filter(|&j| improved[j])
+                .map(|j| (a + j as u32, bound[j]))
+                .collect();
+        }
         for &(v, p) in sources.iter() {
             // Improved within the contact since.
             if v > bound[p as usize] {
@@ -248,30 +337,62 @@ pub(crate) struct Goalward {
     /// Row r: every position's cost to reach the r-th placement, rounded down to `f32` (half
     /// the memory; a lower bound stays one).
     rows: Vec<f32>,
-}
-
-/// `x` rounded down to an `f32`.
-fn f32_below(x: f64) -> f32 {
-    let f = x as f32;
-    if f64::from(f) > x {
-        // Positive and finite here: the next float down.
-        f32::from_bits(f.to_bits() - 1)
-    } else {
-        f
-    }
+    /// The shared roadmap's path lengths, when not too large ([`Hops`]), and per position
+    /// its side's links: `link_start[p]..link_start[p + 1]` in `link_node` and `link_length`
+    /// (the lengths rounded down).
+    hops: Option<Hops>,
+    link_start: Vec<u32>,
+    link_node: Vec<u32>,
+    link_length: Vec<f32>,
 }
 
 impl Goalward {
     /// The table of `roadmap` for changes of contact costing `transition_cost`.
     pub(crate) fn new(roadmap: &Roadmap, transition_cost: f64) -> Goalward {
         let contacts = roadmap.contacts.len();
-        let layout = Layout::new(&roadmap.transitions, contacts, transition_cost);
+        let mut layout = Layout::new(&roadmap.transitions, contacts, transition_cost);
         let placements: Vec<usize> = (0..contacts)
             .filter(|&c| roadmap.contacts[c].is_placed())
             .collect();
         let mut row = vec![None; contacts];
         for (r, &c) in placements.iter().enumerate() {
             row[c] = Some(r as u32);
+        }
+        let hops = Hops::new(&roadmap.nodes, &roadmap.neighbours).filter(|_| {
+            let n = roadmap.len() as u32;
+            roadmap
+                .transitions
+                .iter()
+                .flat_map(|t| t.links.iter().flatten())
+                .all(|&m| m < n)
+        });
+        let (mut link_start, mut link_node, mut link_length) = (vec![0], Vec::new(), Vec::new());
+        if hops.is_some() {
+            for &id in &layout.ids {
+                let (t, s) = (id as usize / 2, id as usize % 2);
+                let tr = &roadmap.transitions[t];
+                for &m in &tr.links[s] {
+                    link_node.push(m);
+                    link_length.push(f32_below(joint_distance(
+                        &tr.via[s],
+                        &roadmap.nodes[m as usize],
+                    )));
+                }
+                link_start.push(link_node.len() as u32);
+            }
+        }
+        if let Some(hops) = &hops {
+            let links: Vec<Vec<(u32, f32)>> = (0..layout.sides())
+                .map(|p| {
+                    let r = link_start[p] as usize..link_start[p + 1] as usize;
+                    link_node[r.clone()]
+                        .iter()
+                        .copied()
+                        .zip(link_length[r].iter().copied())
+                        .collect()
+                })
+                .collect();
+            layout.inner = Some(Inner::new(&layout, hops, |p| &links[p]));
         }
         let rows: Vec<f32> = placements
             .par_iter()
@@ -291,6 +412,10 @@ impl Goalward {
             layout,
             row,
             rows,
+            hops,
+            link_start,
+            link_node,
+            link_length,
         }
     }
 
@@ -302,9 +427,51 @@ impl Goalward {
             && self.transition_cost.to_bits() == transition_cost.to_bits()
     }
 
-    /// Its memory, in bytes (the rows; the layout is as large as the transitions' retreats).
+    /// Keeps of the links of `transitions` (a query's docking transitions) in roadmap
+    /// contacts those whose ways over the roadmap to each other are no longer than through
+    /// their side, nearest first: a side whose links the roadmap joins poorly would otherwise
+    /// be a shortcut between them, one the table's bounds do not know of. Without the
+    /// roadmap's path lengths nothing changes (the straight bounds know every shortcut).
+    pub(crate) fn untangle(&self, nodes: &[Vec<f64>], transitions: &mut [Transition]) {
+        let Some(hops) = &self.hops else {
+            return;
+        };
+        for tr in transitions {
+            for s in 0..2 {
+                if tr.contacts[s] as usize >= self.contacts {
+                    continue;
+                }
+                let via = &tr.via[s];
+                let mut links: Vec<(f64, u32)> = tr.links[s]
+                    .iter()
+                    .filter(|&&m| (m as usize) < hops.nodes())
+                    .map(|&m| (joint_distance(via, &nodes[m as usize]), m))
+                    .collect();
+                links.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+                let mut kept: Vec<(f64, u32)> = Vec::new();
+                for (d, m) in links {
+                    let row = hops.from(m as usize);
+                    if kept
+                        .iter()
+                        .all(|&(e, k)| f64::from(row[k as usize]) <= d + e)
+                    {
+                        kept.push((d, m));
+                    }
+                }
+                let mut keep: Vec<u32> = kept.into_iter().map(|k| k.1).collect();
+                keep.sort_unstable();
+                tr.links[s] = keep;
+            }
+        }
+    }
+
+    /// Its memory, in bytes (the rows, the path lengths and the links; the layout is as large
+    /// as the transitions' retreats).
     pub(crate) fn bytes(&self) -> usize {
-        4 * self.rows.len() + 16 * self.layout.qs.len()
+        4 * self.rows.len()
+            + 16 * self.layout.qs.len()
+            + self.hops.as_ref().map_or(0, Hops::bytes)
+            + 4 * (self.link_start.len() + self.link_node.len() + self.link_length.len())
     }
 }
 
@@ -367,6 +534,8 @@ impl Source<'_> {
 struct Near {
     /// Per side, its bound; the last block padded with infinite ones.
     bound: Vec<f64>,
+    /// Per side, the caller's name for it.
+    ids: Vec<u32>,
     /// Per block, joint 0 of its sides, then joint 1, and so on.
     columns: Vec<f64>,
 }
@@ -375,30 +544,49 @@ struct Near {
 const LANES: usize = 8;
 
 impl Near {
-    /// The sides `(bound, configuration)` as a list.
-    fn new(mut sides: Vec<(f64, &[f64])>) -> Near {
+    /// The sides `(bound, configuration, name)` as a list.
+    fn new(mut sides: Vec<(f64, &[f64], u32)>) -> Near {
         sides.retain(|s| s.0.is_finite());
-        sides.sort_by(|a, b| a.0.total_cmp(&b.0));
+        sides.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.2.cmp(&b.2)));
         let dof = sides.first().map_or(0, |s| s.1.len());
         let blocks = sides.len().div_ceil(LANES);
         let mut bound = vec![f64::INFINITY; blocks * LANES];
+        let mut ids = vec![u32::MAX; blocks * LANES];
         let mut columns = vec![0.0; blocks * LANES * dof];
-        for (k, (b, q)) in sides.iter().enumerate() {
+        for (k, (b, q, id)) in sides.iter().enumerate() {
             let (block, lane) = (k / LANES, k % LANES);
-            bound[k] = *b;
+            (bound[k], ids[k]) = (*b, *id);
             for (j, &x) in q.iter().enumerate() {
                 columns[(block * dof + j) * LANES + lane] = x;
             }
         }
-        Near { bound, columns }
+        Near {
+            bound,
+            ids,
+            columns,
+        }
     }
 
     /// The cheapest straight way from `q` to one of the sides plus its bound, if below
     /// `limit`.
     fn below(&self, q: &[f64], limit: f64) -> Option<f64> {
+        self.below_by(q, limit, |_, _, straight| straight)
+    }
+
+    /// The least over the sides of `way(name, bound, straight)`, a bound of the way through
+    /// that side at least the straight one (`straight`: the straight way plus the side's
+    /// bound), if below `limit`: sides whose straight way is no better than the best found
+    /// are skipped.
+    fn below_by(
+        &self,
+        q: &[f64],
+        limit: f64,
+        mut way: impl FnMut(u32, f64, f64) -> f64,
+    ) -> Option<f64> {
         let dof = q.len();
         let mut best = limit;
         let mut found = false;
+        let mut at = 0;
         for (bounds, columns) in self
             .bound
             .chunks_exact(LANES)
@@ -414,14 +602,44 @@ impl Near {
                     *s += (x - y) * (x - y);
                 }
             }
-            for (&b, &s) in bounds.iter().zip(&squared) {
+            for ((&b, &s), &id) in bounds.iter().zip(&squared).zip(&self.ids[at..]) {
                 let gap = best - b;
                 if gap > 0.0 && s < gap * gap {
-                    (best, found) = (b + s.sqrt(), true);
+                    let v = way(id, b, b + s.sqrt());
+                    if v < best {
+                        (best, found) = (v, true);
+                    }
                 }
             }
+            at += LANES;
         }
         found.then_some(best)
+    }
+}
+
+/// One roadmap contact's sides, every one, with their links: a node's bound through a side is
+/// the shortest way over the shared roadmap ([`Hops`]) to one of the side's links, the link,
+/// and the side's bound. The first side a way from a node reaches is one of these, whatever
+/// it does after, so the least over them is a bound; and it is consistent, the roadmap's
+/// lengths obeying the triangle inequality along its edges.
+struct Reach {
+    /// The sides (named by their place in `start`).
+    near: Near,
+    /// Per side, its links: `start[k]..start[k + 1]` in `node` and `length`.
+    start: Vec<u32>,
+    node: Vec<u32>,
+    length: Vec<f64>,
+}
+
+impl Reach {
+    /// The shortest way from the node whose [`Hops`] row is `row` to side `k`.
+    fn to(&self, k: u32, row: &[f32]) -> f64 {
+        let r = self.start[k as usize] as usize..self.start[k as usize + 1] as usize;
+        self.node[r.clone()]
+            .iter()
+            .zip(&self.length[r])
+            .map(|(&m, &l)| f64::from(row[m as usize]) + l)
+            .fold(f64::INFINITY, f64::min)
     }
 }
 
@@ -458,6 +676,9 @@ pub(crate) struct Bounds<'a> {
     start: Near,
     /// Per docking transition: the bounds of its sides.
     docking: Vec<[f64; 2]>,
+    /// With the roadmap's [`Hops`]: per roadmap contact, its [`Reach`], made when first asked
+    /// for.
+    reach: Vec<OnceCell<Reach>>,
     /// The cap outside the start contact, and inside it.
     cap: f64,
     start_cap: f64,
@@ -500,18 +721,34 @@ impl<'a> Bounds<'a> {
             near: (0..start_contact).map(|_| OnceCell::new()).collect(),
             start: Near::new(Vec::new()),
             docking: Vec::new(),
+            reach: (0..start_contact).map(|_| OnceCell::new()).collect(),
             cap: f64::INFINITY,
             start_cap: f64::INFINITY,
             cache: (0..goal.len()).map(|_| Vec::new()).collect(),
         };
         // The docking transitions: their grasp sides' bounds over the roadmap (a), then H.
+        // With the roadmap's path lengths a grasp side's way on is over one of its links
+        // (their ways between each other no shorter than through the side, [`Goalward::
+        // untangle`], so it offers no shortcut the roadmap's bounds miss).
         let docking = &roadmap.transitions[built..];
         let grasp_side = |tr: &Transition| usize::from(tr.contacts[0] as usize == start_contact);
         let exits: Vec<(f64, f64)> = docking
             .iter()
             .map(|tr| {
                 let g = grasp_side(tr);
-                let a = bounds.raw(tr.contacts[g] as usize, &tr.via[g], f64::INFINITY);
+                let c = tr.contacts[g] as usize;
+                let mut a = bounds.raw(c, &tr.via[g], f64::INFINITY);
+                if let Some(hops) = bounds.hops() {
+                    let over = tr.links[g]
+                        .iter()
+                        .map(|&m| {
+                            let q = &roadmap.nodes[m as usize];
+                            joint_distance(&tr.via[g], q)
+                                + bounds.reached(hops, c, m as usize, q, f64::INFINITY)
+                        })
+                        .fold(f64::INFINITY, f64::min);
+                    a = a.max(over);
+                }
                 let switch = transition_cost + tr.inner();
                 (a, switch + a)
             })
@@ -531,7 +768,7 @@ impl<'a> Bounds<'a> {
             docking
                 .iter()
                 .zip(&exits)
-                .map(|(tr, e)| (e.1, tr.via[1 - grasp_side(tr)].as_slice()))
+                .map(|(tr, e)| (e.1, tr.via[1 - grasp_side(tr)].as_slice(), 0))
                 .collect(),
         );
         bounds.docking = docking
@@ -551,6 +788,55 @@ impl<'a> Bounds<'a> {
         bounds
     }
 
+    /// The roadmap's path lengths, if its table has them.
+    fn hops(&self) -> Option<&'a Hops> {
+        match &self.source {
+            Source::Table(t, _) => t.hops.as_ref(),
+            Source::Direct(..) => None,
+        }
+    }
+
+    /// Roadmap contact `c`'s [`Reach`] (with [`Hops`] only).
+    fn reach(&self, c: usize) -> &Reach {
+        self.reach[c].get_or_init(|| {
+            let Source::Table(t, _) = &self.source else {
+                unreachable!("a reach needs the table");
+            };
+            let (layout, dof) = (&t.layout, t.layout.dof);
+            let r = layout.range(c);
+            let bound = self.source.contact(c);
+            let (mut sides, mut start) = (Vec::new(), vec![0u32]);
+            let (mut node, mut length) = (Vec::new(), Vec::new());
+            for (k, &b) in bound.iter().enumerate() {
+                let p = r.start + k;
+                let l = t.link_start[p] as usize..t.link_start[p + 1] as usize;
+                node.extend_from_slice(&t.link_node[l.clone()]);
+                length.extend(t.link_length[l].iter().map(|&x| f64::from(x)));
+                start.push(node.len() as u32);
+                sides.push((b, &layout.qs[p * dof..(p + 1) * dof], k as u32));
+            }
+            Reach {
+                near: Near::new(sides),
+                start,
+                node,
+                length,
+            }
+        })
+    }
+
+    /// The unscaled bound of node `n` at `q` in roadmap contact `c` over the roadmap's paths
+    /// ([`Reach`]), if below `limit` (as [`Bounds::raw`]).
+    fn reached(&self, hops: &Hops, c: usize, n: usize, q: &[f64], limit: f64) -> f64 {
+        let (reach, row) = (self.reach(c), hops.from(n));
+        // The straight way is a bound too, and keeps the rounded lengths from undercutting it.
+        let way = |k: u32, b: f64, straight: f64| straight.max(reach.to(k, row) + b);
+        let below = |l: f64| reach.near.below_by(q, l, way);
+        if limit >= self.cap {
+            return below(self.cap).unwrap_or(self.cap);
+        }
+        below(limit).unwrap_or_else(|| below(self.cap).unwrap_or(self.cap))
+    }
+
     /// Contact `c`'s [`Near`] sides (a roadmap contact): those whose bound is their change of
     /// contact's (within a hair, for the table's rounding).
     fn near(&self, c: usize) -> &Near {
@@ -568,7 +854,7 @@ impl<'a> Bounds<'a> {
                         layout.switch[id / 2] + self.source.at(layout.pos[id ^ 1] as usize);
                     b >= across * (1.0 - 1e-6) - 1e-9
                 })
-                .map(|(k, &b)| (b, &layout.qs[(start + k) * dof..(start + k + 1) * dof]))
+                .map(|(k, &b)| (b, &layout.qs[(start + k) * dof..(start + k + 1) * dof], 0))
                 .collect();
             Near::new(sides)
         })
@@ -618,7 +904,13 @@ impl<'a> Bounds<'a> {
             } else {
                 above
             };
-            self.cache[c][n] = SCALE * self.raw(c, q, limit);
+            let raw = match self.hops() {
+                Some(hops) if c != self.start_contact && n < hops.nodes() => {
+                    self.reached(hops, c, n, q, limit)
+                }
+                _ => self.raw(c, q, limit),
+            };
+            self.cache[c][n] = SCALE * raw;
         }
         self.cache[c][n]
     }
@@ -641,6 +933,12 @@ mod tests {
     /// joint space, the last contact a start placement joined by the last `docking`
     /// transitions; no nodes (the bounds need none).
     fn instance(seed: u64) -> (Roadmap, Vec<bool>, usize) {
+        instance_with(seed, 0)
+    }
+
+    /// As [`instance`], with a shared roadmap of `nodes` nodes (random edges) to which every
+    /// transition side links a few.
+    fn instance_with(seed: u64, nodes: usize) -> (Roadmap, Vec<bool>, usize) {
         let mut rng = Rng::seed_from_u64(seed);
         let contacts = rng.random_range(2..7usize) * 2;
         let state = |c: usize| {
@@ -680,7 +978,14 @@ mod tests {
             transitions.push(transition(&mut rng, a, b));
         }
         let built = transitions.len();
-        for _ in 0..rng.random_range(0..6) {
+        // With a roadmap, half the instances have no docking: the caps are then infinite and
+        // every bound is the roadmap's own.
+        let docking = if nodes > 0 && rng.random_bool(0.5) {
+            0
+        } else {
+            rng.random_range(0..6)
+        };
+        for _ in 0..docking {
             let b = 2 * rng.random_range(0..contacts / 2) + 1;
             transitions.push(transition(&mut rng, contacts, b));
         }
@@ -690,13 +995,33 @@ mod tests {
         if rng.random_bool(0.1) {
             goal[contacts] = true;
         }
+        let points: Vec<Vec<f64>> = (0..nodes).map(|_| point(&mut rng)).collect();
+        let mut neighbours = vec![Vec::new(); nodes];
+        for a in 0..nodes {
+            for b in a + 1..nodes {
+                if rng.random_bool(0.3) {
+                    neighbours[a].push(b as u32);
+                    neighbours[b].push(a as u32);
+                }
+            }
+        }
+        if nodes > 0 {
+            for tr in &mut transitions {
+                for links in &mut tr.links {
+                    let k = rng.random_range(0..4usize);
+                    *links = (0..k).map(|_| rng.random_range(0..nodes as u32)).collect();
+                    links.sort_unstable();
+                    links.dedup();
+                }
+            }
+        }
         let roadmap = Roadmap {
             scene: String::new(),
             seed,
             sizes: Sizes::sweep(1),
             retreat: 0.0,
-            nodes: Vec::new(),
-            neighbours: Vec::new(),
+            nodes: points,
+            neighbours,
             contacts: (0..=contacts).map(state).collect(),
             valid: vec![Vec::new(); contacts + 1],
             transitions,
@@ -730,6 +1055,17 @@ mod tests {
                 return d;
             }
         }
+    }
+
+    /// Prepares the roadmap as it was before its query added the start contact and the
+    /// docking transitions (the table is shared by clones): the table then fits it.
+    fn prepare_without_the_query(roadmap: &Roadmap, built: usize) {
+        let mut before = roadmap.clone();
+        before.transitions.truncate(built);
+        before.contacts.pop();
+        before.valid.pop();
+        before.prepare(C_T);
+        assert!(roadmap.goalward().is_some());
     }
 
     fn close(a: f64, b: f64) -> bool {
@@ -770,21 +1106,22 @@ mod tests {
             let (roadmap, goal, built) = instance(seed);
             let all = roadmap.transitions.len();
             let want = exact(&roadmap, &goal, all);
-            roadmap.prepare(C_T);
+            prepare_without_the_query(&roadmap, built);
             let bounds = Bounds::new(&roadmap, table.then(|| roadmap.goalward()).flatten(), &goal, built, C_T);
             let trs = &roadmap.transitions;
             let contact = |i: usize| trs[i / 2].contacts[i % 2] as usize;
             let via = |i: usize| trs[i / 2].via[i % 2].as_slice();
             // The bounds as the search sees them: 0 in goal contacts.
             let h = |i: usize| if goal[contact(i)] { 0.0 } else { bounds.side((i / 2) as u32, (i % 2) as u8) };
-            let slack = |x: f64| 1e-9 * (1.0 + x.abs());
+            // The table's rows are `f32`s.
+            let slack = |x: f64| 1e-6 * (1.0 + x.abs());
             for i in 0..2 * all {
                 prop_assert!(h(i) <= want[i] + slack(want[i]), "side {i}: {} above {}", h(i), want[i]);
                 let across = C_T + trs[i / 2].inner() + h(i ^ 1);
                 prop_assert!(h(i) <= across + slack(across), "side {i} across: {} > {across}", h(i));
                 for j in (0..2 * all).filter(|&j| contact(j) == contact(i)) {
                     let straight = joint_distance(via(i), via(j)) + h(j);
-                    prop_assert!(h(i) <= straight + slack(straight), "sides {i}, {j}");
+                    prop_assert!(h(i) <= straight + slack(straight), "sides {i}, {j}: {} > {straight} (built {built})", h(i));
                 }
             }
             let mut rng = Rng::seed_from_u64(seed ^ 1);
@@ -799,6 +1136,90 @@ mod tests {
                     prop_assert!(h(j) <= d + at + slack(d + at), "side {j} against point in {c}");
                 }
                 prop_assert!(at <= truth + slack(truth), "point in {c}: {at} above {truth}");
+            }
+        }
+
+        /// With a shared roadmap, the bounds over its paths: never above the exact costs of
+        /// the relaxed graph (every node in every contact, the roadmap's edges, the links and
+        /// the changes of contact, collisions ignored), consistent along its every edge
+        /// (within the `f32` tables' rounding), and a node's bound the same whatever the hint.
+        #[test]
+        fn bounds_over_the_roadmap_are_admissible_and_consistent(seed in any::<u64>()) {
+            let (mut roadmap, goal, built) = instance_with(seed, 1 + (seed % 9) as usize);
+            prepare_without_the_query(&roadmap, built);
+            prop_assert!(roadmap.goalward().is_some_and(|t| t.hops.is_some()));
+            // As a query does with its docking transitions.
+            let before = roadmap.clone();
+            let mut docking = roadmap.transitions.split_off(built);
+            before.goalward().unwrap().untangle(&before.nodes, &mut docking);
+            roadmap.transitions.extend(docking);
+            let table = roadmap.goalward();
+            let mut bounds = Bounds::new(&roadmap, table, &goal, built, C_T);
+            let mut hinted = Bounds::new(&roadmap, table, &goal, built, C_T);
+            let trs = &roadmap.transitions;
+            let (nc, nn, ns) = (roadmap.contacts.len(), roadmap.len(), 2 * trs.len());
+            // Vertices: the sides, then node n of contact c at ns + c * nn + n.
+            let node = |c: usize, n: usize| ns + c * nn + n;
+            let mut edges: Vec<(usize, usize, f64)> = Vec::new();
+            for (t, tr) in trs.iter().enumerate() {
+                edges.push((2 * t, 2 * t + 1, C_T + tr.inner()));
+                for s in 0..2 {
+                    for &m in &tr.links[s] {
+                        let d = joint_distance(&tr.via[s], &roadmap.nodes[m as usize]);
+                        edges.push((2 * t + s, node(tr.contacts[s] as usize, m as usize), d));
+                    }
+                }
+            }
+            for c in 0..nc {
+                for a in 0..nn {
+                    for &b in &roadmap.neighbours[a] {
+                        let d = joint_distance(&roadmap.nodes[a], &roadmap.nodes[b as usize]);
+                        edges.push((node(c, a), node(c, b as usize), d));
+                    }
+                }
+            }
+            let contact = |v: usize| if v < ns { trs[v / 2].contacts[v % 2] as usize } else { (v - ns) / nn };
+            let mut exact: Vec<f64> = (0..ns + nc * nn)
+                .map(|v| if goal[contact(v)] { 0.0 } else { f64::INFINITY })
+                .collect();
+            loop {
+                let mut changed = false;
+                for &(a, b, w) in &edges {
+                    for (x, y) in [(a, b), (b, a)] {
+                        if exact[y] + w < exact[x] - 1e-12 {
+                            (exact[x], changed) = (exact[y] + w, true);
+                        }
+                    }
+                }
+                if !changed {
+                    break;
+                }
+            }
+            let h: Vec<f64> = (0..ns + nc * nn)
+                .map(|v| {
+                    if goal[contact(v)] {
+                        0.0
+                    } else if v < ns {
+                        bounds.side((v / 2) as u32, (v % 2) as u8)
+                    } else {
+                        let n = (v - ns) % nn;
+                        bounds.node(contact(v), n, &roadmap.nodes[n], f64::INFINITY)
+                    }
+                })
+                .collect();
+            let slack = |x: f64| 1e-6 * (1.0 + x.abs());
+            for v in 0..h.len() {
+                prop_assert!(h[v] <= exact[v] + slack(exact[v]), "vertex {v}: {} above {}", h[v], exact[v]);
+            }
+            for &(a, b, w) in &edges {
+                for (x, y) in [(a, b), (b, a)] {
+                    prop_assert!(h[x] <= w + h[y] + slack(w + h[y]), "edge {x} to {y}: {} > {w} + {} (sides {ns}, built {built}, contacts {nc}, start {}, exact {} {})", h[x], h[y], contact(x).max(contact(y)), exact[x], exact[y]);
+                    if y >= ns && !goal[contact(y)] && h[x].is_finite() {
+                        let n = (y - ns) % nn;
+                        let got = hinted.node(contact(y), n, &roadmap.nodes[n], h[x] + w);
+                        prop_assert!(got == h[y], "node {y} hinted: {got} against {}", h[y]);
+                    }
+                }
             }
         }
     }

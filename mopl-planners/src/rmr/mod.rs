@@ -9,6 +9,7 @@
 
 mod bounds;
 pub mod contact;
+mod hops;
 mod lpa;
 pub mod ptr;
 pub mod query;

@@ -429,7 +429,10 @@ pub fn query(
         .filter(|&c| !roadmap.contacts[c].is_placed())
         .map(|g| (sc, g))
         .collect();
-    let docking = roadmap.connect_pairs(problem, contacts, &grasps, params.seed, Stream::Query);
+    let mut docking = roadmap.connect_pairs(problem, contacts, &grasps, params.seed, Stream::Query);
+    if let Some(table) = roadmap.goalward() {
+        table.untangle(&roadmap.nodes, &mut docking);
+    }
     roadmap.transitions.extend(docking);
 
     let outcome = search_and_build(
