@@ -44,10 +44,11 @@ pub(crate) struct Layout {
     inner: Option<Inner>,
 }
 
-/// Per contact, the least length of a way from each of its sides to each other: a link, a way
-/// over the shared roadmap ([`Hops`]) and a link again (sides join nothing else in a contact).
-/// At least the straight line, and much longer where the roadmap winds; not a metric (a way
-/// through a third side can be shorter), so the Dijkstra relaxes every side it improves.
+/// Per contact, the least length of a way from each of its sides to each other within the
+/// contact: links and ways over the shared roadmap ([`Hops`]), through other sides or not
+/// (sides join nothing else in a contact). At least the straight line, and much longer where
+/// the roadmap winds; a metric, so as with straight lines only the sides whose changes of
+/// contact set their bounds need relax their contact.
 struct Inner {
     /// Per contact, where its square of lengths starts (row by row, positions in the contact).
     offsets: Vec<usize>,
@@ -81,7 +82,9 @@ impl Inner {
                     reach.fill(f32::INFINITY);
                     for &(m, l) in links(p) {
                         for (x, &h) in reach.iter_mut().zip(hops.from(m as usize)) {
-                            *x = x.min(h + l);
+                            // A compare and select (`f32::min` keeps the loop from vectorising).
+                            let v = h + l;
+                            *x = if v < *x { v } else { *x };
                         }
                     }
                     for (j, p2) in r.clone().enumerate() {
@@ -89,6 +92,21 @@ impl Inner {
                             .iter()
                             .map(|&(m, l)| reach[m as usize] + l)
                             .fold(f32::INFINITY, f32::min);
+                    }
+                    out[i * k + i] = 0.0;
+                }
+                // Ways through other sides too (Floyd–Warshall): a metric then.
+                let mut via = vec![0.0f32; k];
+                for m in 0..k {
+                    via.copy_from_slice(&out[m * k..(m + 1) * k]);
+                    for i in 0..k {
+                        let a = out[i * k + m];
+                        if a.is_finite() {
+                            for (x, &y) in out[i * k..(i + 1) * k].iter_mut().zip(&via) {
+                                let v = a + y;
+                                *x = if v < *x { v } else { *x };
+                            }
+                        }
                     }
                 }
                 out
@@ -188,15 +206,9 @@ impl Layout {
         sources.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         let mut improved = vec![false; bound.len()];
         if let Some(inner) = &self.inner {
-            // A Dijkstra within the contact: the lengths are no metric.
             let k = bound.len();
             let lengths = &inner.lengths[inner.offsets[c]..inner.offsets[c] + k * k];
-            let mut heap: BinaryHeap<Reverse<(u64, u32)>> = sources
-                .drain(..)
-                .map(|(v, p)| Reverse((v.to_bits(), p)))
-                .collect();
-            while let Some(Reverse((bits, p))) = heap.pop() {
-                let v = f64::from_bits(bits);
+            for &(v, p) in sources.iter() {
                 if v > bound[p as usize] {
                     continue;
                 }
@@ -206,27 +218,22 @@ impl Layout {
                     if w < *b {
                         *b = w;
                         improved[j] = true;
-                        heap.push(Reverse((w.to_bits(), j as u32)));
                     }
                 }
             }
-            let a = self.offsets[c] as u32;
-            return (0..k)
-                .filter(|&j| improved[j])
-                .map(|j| (a + j as u32, bound[j]))
-                .collect();
-        }
-        for &(v, p) in sources.iter() {
-            // Improved within the contact since.
-            if v > bound[p as usize] {
-                continue;
-            }
-            self.squared_distances(c, self.offsets[c] + p as usize, squared);
-            for (k, (b, &s)) in bound.iter_mut().zip(squared.iter()).enumerate() {
-                let limit = *b - v;
-                if limit > 0.0 && s < limit * limit {
-                    *b = v + s.sqrt();
-                    improved[k] = true;
+        } else {
+            for &(v, p) in sources.iter() {
+                // Improved within the contact since.
+                if v > bound[p as usize] {
+                    continue;
+                }
+                self.squared_distances(c, self.offsets[c] + p as usize, squared);
+                for (k, (b, &s)) in bound.iter_mut().zip(squared.iter()).enumerate() {
+                    let limit = *b - v;
+                    if limit > 0.0 && s < limit * limit {
+                        *b = v + s.sqrt();
+                        improved[k] = true;
+                    }
                 }
             }
         }
