@@ -434,42 +434,9 @@ impl Goalward {
             && self.transition_cost.to_bits() == transition_cost.to_bits()
     }
 
-    /// Keeps of the links of `transitions` (a query's docking transitions) in roadmap
-    /// contacts those whose ways over the roadmap to each other are no longer than through
-    /// their side, nearest first: a side whose links the roadmap joins poorly would otherwise
-    /// be a shortcut between them, one the table's bounds do not know of. Without the
-    /// roadmap's path lengths nothing changes (the straight bounds know every shortcut).
-    pub(crate) fn untangle(&self, nodes: &[Vec<f64>], transitions: &mut [Transition]) {
-        let Some(hops) = &self.hops else {
-            return;
-        };
-        for tr in transitions {
-            for s in 0..2 {
-                if tr.contacts[s] as usize >= self.contacts {
-                    continue;
-                }
-                let via = &tr.via[s];
-                let mut links: Vec<(f64, u32)> = tr.links[s]
-                    .iter()
-                    .filter(|&&m| (m as usize) < hops.nodes())
-                    .map(|&m| (joint_distance(via, &nodes[m as usize]), m))
-                    .collect();
-                links.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-                let mut kept: Vec<(f64, u32)> = Vec::new();
-                for (d, m) in links {
-                    let row = hops.from(m as usize);
-                    if kept
-                        .iter()
-                        .all(|&(e, k)| f64::from(row[k as usize]) <= d + e)
-                    {
-                        kept.push((d, m));
-                    }
-                }
-                let mut keep: Vec<u32> = kept.into_iter().map(|k| k.1).collect();
-                keep.sort_unstable();
-                tr.links[s] = keep;
-            }
-        }
+    /// The shared roadmap's path lengths, if made.
+    pub(crate) fn hops(&self) -> Option<&Hops> {
+        self.hops.as_ref()
     }
 
     /// Its memory, in bytes (the rows, the path lengths and the links; the layout is as large
@@ -735,31 +702,28 @@ impl<'a> Bounds<'a> {
         };
         // The docking transitions: their grasp sides' bounds over the roadmap (a), then H.
         // With the roadmap's path lengths a grasp side's way on is over one of its links
-        // (their ways between each other no shorter than through the side, [`Goalward::
+        // (their ways between each other no longer than through the side, [`super::hops::
         // untangle`], so it offers no shortcut the roadmap's bounds miss).
         let docking = &roadmap.transitions[built..];
         let grasp_side = |tr: &Transition| usize::from(tr.contacts[0] as usize == start_contact);
-        let exits: Vec<(f64, f64)> = docking
-            .iter()
-            .map(|tr| {
-                let g = grasp_side(tr);
-                let c = tr.contacts[g] as usize;
-                let mut a = bounds.raw(c, &tr.via[g], f64::INFINITY);
-                if let Some(hops) = bounds.hops() {
-                    let over = tr.links[g]
-                        .iter()
-                        .map(|&m| {
-                            let q = &roadmap.nodes[m as usize];
-                            joint_distance(&tr.via[g], q)
-                                + bounds.reached(hops, c, m as usize, q, f64::INFINITY)
-                        })
-                        .fold(f64::INFINITY, f64::min);
-                    a = a.max(over);
+        let mut exits: Vec<(f64, f64)> = Vec::with_capacity(docking.len());
+        for tr in docking {
+            let g = grasp_side(tr);
+            let c = tr.contacts[g] as usize;
+            let mut a = bounds.raw(c, &tr.via[g], f64::INFINITY);
+            if bounds.hops().is_some() {
+                // The links' bounds are cached: the search meets the same nodes.
+                let mut over = f64::INFINITY;
+                for &m in &tr.links[g] {
+                    let q = &roadmap.nodes[m as usize];
+                    let b = bounds.raw_node(c, m as usize, q, f64::INFINITY);
+                    over = over.min(joint_distance(&tr.via[g], q) + b);
                 }
-                let switch = transition_cost + tr.inner();
-                (a, switch + a)
-            })
-            .collect();
+                a = a.max(over);
+            }
+            let switch = transition_cost + tr.inner();
+            exits.push((a, switch + a));
+        }
         let h = if goal[start_contact] {
             0.0
         } else {
@@ -902,22 +866,34 @@ impl<'a> Bounds<'a> {
     /// exceed it (a neighbour's bound plus the distance to it, the bounds being consistent),
     /// or infinity; it only prunes, the answer is the same.
     pub(crate) fn node(&mut self, c: usize, n: usize, q: &[f64], above: f64) -> f64 {
+        let limit = if above.is_finite() {
+            widen(above / SCALE)
+        } else {
+            above
+        };
+        let raw = self.raw_node(c, n, q, limit);
+        // The cache may hold a bound made before the cap was known.
+        SCALE
+            * if c == self.start_contact {
+                raw
+            } else {
+                raw.min(self.cap)
+            }
+    }
+
+    /// The unscaled bound of node `n` (at `q`) in contact `c`, if below `limit` (as
+    /// [`Bounds::raw`]), cached.
+    fn raw_node(&mut self, c: usize, n: usize, q: &[f64], limit: f64) -> f64 {
         if self.cache[c].is_empty() {
             self.cache[c] = vec![f64::NAN; self.nodes];
         }
         if self.cache[c][n].is_nan() {
-            let limit = if above.is_finite() {
-                widen(above / SCALE)
-            } else {
-                above
-            };
-            let raw = match self.hops() {
+            self.cache[c][n] = match self.hops() {
                 Some(hops) if c != self.start_contact && n < hops.nodes() => {
                     self.reached(hops, c, n, q, limit)
                 }
                 _ => self.raw(c, q, limit),
             };
-            self.cache[c][n] = SCALE * raw;
         }
         self.cache[c][n]
     }
@@ -931,6 +907,7 @@ mod tests {
     use rand::{RngExt, SeedableRng};
 
     use super::super::contact::ContactState;
+    use super::super::hops::untangle;
     use super::super::roadmap::Sizes;
     use super::*;
 
@@ -1158,7 +1135,9 @@ mod tests {
             // As a query does with its docking transitions.
             let before = roadmap.clone();
             let mut docking = roadmap.transitions.split_off(built);
-            before.goalward().unwrap().untangle(&before.nodes, &mut docking);
+            let hops = before.goalward().and_then(Goalward::hops);
+            let built_contacts = before.contacts.len() - 1;
+            untangle(&before.nodes, &before.neighbours, hops, built_contacts, &mut docking);
             roadmap.transitions.extend(docking);
             let table = roadmap.goalward();
             let mut bounds = Bounds::new(&roadmap, table, &goal, built, C_T);

@@ -5,7 +5,7 @@
 //! A*; on the shared roadmap's edges, free without the object, only the object's pairs are
 //! tested), and the path's simplification within each contact.
 
-use std::cell::OnceCell;
+use std::cell::{Cell, OnceCell, RefCell};
 use std::collections::HashSet;
 use std::time::Instant;
 
@@ -14,8 +14,9 @@ use mopl_core::{Config, PrimitiveKind, Problem, Rng, Segment, Trajectory};
 use rand::RngExt;
 use rayon::prelude::*;
 
-use super::bounds::Bounds;
+use super::bounds::{Bounds, Goalward};
 use super::contact::{ContactState, RigidContacts};
+use super::hops::untangle;
 use super::lpa::{self, Found, Lpa};
 use super::roadmap::{Nodes, Roadmap, Stream, Transition, prm_star_k, stream};
 use crate::extend::Checker;
@@ -271,14 +272,25 @@ impl Graph<'_> {
             return false;
         }
         let ok = self.motions(a, b).into_iter().flatten().all(&mut *free);
+        self.record(a, b, ok);
+        ok
+    }
+
+    /// Is the edge from `a` to `b` known free or colliding?
+    fn known(&self, a: Vertex, b: Vertex) -> bool {
+        let e = key(a, b);
+        self.free.contains(&e) || self.invalid.contains(&e)
+    }
+
+    /// Records the edge from `a` to `b` as checked, free or not.
+    fn record(&mut self, a: Vertex, b: Vertex, ok: bool) {
         if ok {
-            self.free.insert(e);
+            self.free.insert(key(a, b));
         } else {
-            self.invalid.insert(e);
+            self.invalid.insert(key(a, b));
             let (i, j) = (self.index(a), self.index(b));
             (self.near_invalid[i], self.near_invalid[j]) = (true, true);
         }
-        ok
     }
 
     /// The straight motions the edge from `a` to `b` makes: one inside a contact; for a change
@@ -430,9 +442,8 @@ pub fn query(
         .map(|g| (sc, g))
         .collect();
     let mut docking = roadmap.connect_pairs(problem, contacts, &grasps, params.seed, Stream::Query);
-    if let Some(table) = roadmap.goalward() {
-        table.untangle(&roadmap.nodes, &mut docking);
-    }
+    let hops = roadmap.goalward().and_then(Goalward::hops);
+    untangle(&roadmap.nodes, &roadmap.neighbours, hops, sc, &mut docking);
     roadmap.transitions.extend(docking);
 
     let outcome = search_and_build(
@@ -509,10 +520,10 @@ fn search_and_build(
     let mut out = QueryOutcome::default();
     let mut checker = Checker::new(problem);
     out.searches = 1;
-    let mut removed = Vec::new();
-    let mut checked = 0;
+    let removed = RefCell::new(Vec::new());
+    let checked = Cell::new(0);
     let mut free = |m: Motion| {
-        checked += 1;
+        checked.set(checked.get() + 1);
         let sigma = &roadmap.contacts[m.contact as usize];
         let ok = edge_free(
             problem,
@@ -523,7 +534,7 @@ fn search_and_build(
             m.shared,
         );
         if !ok {
-            removed.push(RemovedEdge {
+            removed.borrow_mut().push(RemovedEdge {
                 contact: *sigma,
                 from: m.from.to_vec(),
                 to: m.to.to_vec(),
@@ -555,11 +566,30 @@ fn search_and_build(
         // often: all of them are checked first, then the rest up to the first collision.
         let link = |&(a, b): &(Vertex, Vertex)| is_link(a, b);
         let edges: Vec<(Vertex, Vertex)> = path.windows(2).map(|w| (w[0], w[1])).collect();
+        // They are checked in parallel: the search waits on them alone.
+        let unknown: Vec<(Vertex, Vertex)> = edges
+            .iter()
+            .filter(|&&(a, b)| link(&(a, b)) && !graph.known(a, b))
+            .copied()
+            .collect();
+        let motions: Vec<Vec<Owned>> = unknown
+            .iter()
+            .map(|&(a, b)| {
+                let list = graph.motions(a, b).into_iter().flatten();
+                list.map(|m| (m.contact, m.from.to_vec(), m.to.to_vec(), m.shared))
+                    .collect()
+            })
+            .collect();
+        let verdicts = check_all(problem, contacts, &roadmap.contacts, &motions);
         let mut colliding = Vec::new();
-        for &(a, b) in edges.iter().filter(|e| link(e)) {
-            if !graph.check(a, b, &mut free) {
+        for (&(a, b), (count, bad)) in unknown.iter().zip(verdicts) {
+            checked.set(checked.get() + count);
+            let ok = bad.is_none();
+            if let Some(edge) = bad {
+                removed.borrow_mut().push(edge);
                 colliding.push((a, b));
             }
+            graph.record(a, b, ok);
         }
         if colliding.is_empty() {
             colliding.extend(
@@ -577,8 +607,8 @@ fn search_and_build(
         }
         out.searches += 1;
     };
-    out.checked = checked;
-    out.removed = removed;
+    out.checked = checked.get();
+    out.removed = removed.into_inner();
     let Some((path, _)) = found else {
         return out;
     };
@@ -705,6 +735,44 @@ fn motion(
                 .collect();
             contacts.config(problem, sigma, &q)
         })
+        .collect()
+}
+
+/// A motion of an edge, owned: its contact, ends, and whether it is a shared roadmap edge.
+type Owned = (u32, Vec<f64>, Vec<f64>, bool);
+
+/// Checks edges, each its motions in order up to the first that collides, the edges in
+/// parallel: per edge, the motions checked and the one that collided.
+fn check_all(
+    problem: &Problem,
+    contacts: &RigidContacts,
+    states: &[ContactState],
+    edges: &[Vec<Owned>],
+) -> Vec<(u64, Option<RemovedEdge>)> {
+    edges
+        .par_iter()
+        .map_init(
+            || Checker::new(problem),
+            |checker, motions| {
+                let mut count = 0;
+                for (c, from, to, shared) in motions {
+                    count += 1;
+                    let sigma = &states[*c as usize];
+                    if !edge_free(problem, contacts, checker, sigma, (from, to), *shared) {
+                        let (from, to) = (from.clone(), to.clone());
+                        return (
+                            count,
+                            Some(RemovedEdge {
+                                contact: *sigma,
+                                from,
+                                to,
+                            }),
+                        );
+                    }
+                }
+                (count, None)
+            },
+        )
         .collect()
 }
 
