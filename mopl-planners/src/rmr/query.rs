@@ -566,38 +566,43 @@ fn search_and_build(
         // often: all of them are checked first, then the rest up to the first collision.
         let link = |&(a, b): &(Vertex, Vertex)| is_link(a, b);
         let edges: Vec<(Vertex, Vertex)> = path.windows(2).map(|w| (w[0], w[1])).collect();
-        // They are checked in parallel: the search waits on them alone.
-        let unknown: Vec<(Vertex, Vertex)> = edges
-            .iter()
-            .filter(|&&(a, b)| link(&(a, b)) && !graph.known(a, b))
-            .copied()
-            .collect();
-        let motions: Vec<Vec<Owned>> = unknown
-            .iter()
-            .map(|&(a, b)| {
-                let list = graph.motions(a, b).into_iter().flatten();
-                list.map(|m| (m.contact, m.from.to_vec(), m.to.to_vec(), m.shared))
-                    .collect()
-            })
-            .collect();
-        let verdicts = check_all(problem, contacts, &roadmap.contacts, &motions);
-        let mut colliding = Vec::new();
-        for (&(a, b), (count, bad)) in unknown.iter().zip(verdicts) {
-            checked.set(checked.get() + count);
-            let ok = bad.is_none();
-            if let Some(edge) = bad {
-                removed.borrow_mut().push(edge);
-                colliding.push((a, b));
+        // They are checked in parallel (the search waits on them alone), then the rest two
+        // at a time (a fixed number, so the same edges are checked whatever the threads).
+        let batch = |graph: &mut Graph, list: &[(Vertex, Vertex)]| {
+            let unknown: Vec<(Vertex, Vertex)> =
+                list.iter().copied().filter(|&(a, b)| !graph.known(a, b)).collect();
+            let motions: Vec<Vec<Owned>> = unknown
+                .iter()
+                .map(|&(a, b)| {
+                    let list = graph.motions(a, b).into_iter().flatten();
+                    list.map(|m| (m.contact, m.from.to_vec(), m.to.to_vec(), m.shared))
+                        .collect()
+                })
+                .collect();
+            let verdicts = check_all(problem, contacts, &roadmap.contacts, &motions);
+            let mut colliding = Vec::new();
+            for (&(a, b), (count, bad)) in unknown.iter().zip(verdicts) {
+                checked.set(checked.get() + count);
+                let ok = bad.is_none();
+                if let Some(edge) = bad {
+                    removed.borrow_mut().push(edge);
+                    colliding.push((a, b));
+                }
+                graph.record(a, b, ok);
             }
-            graph.record(a, b, ok);
-        }
+            colliding
+        };
+        let links: Vec<(Vertex, Vertex)> = edges.iter().copied().filter(link).collect();
+        let mut colliding = batch(&mut graph, &links);
         if colliding.is_empty() {
-            colliding.extend(
-                edges
-                    .iter()
-                    .filter(|e| !link(e))
-                    .find(|&&(a, b)| !graph.check(a, b, &mut free)),
-            );
+            let rest: Vec<(Vertex, Vertex)> =
+                edges.iter().copied().filter(|e| !link(e)).collect();
+            for pair in rest.chunks(2) {
+                colliding = batch(&mut graph, pair);
+                if !colliding.is_empty() {
+                    break;
+                }
+            }
         }
         if colliding.is_empty() {
             break Some((path, g));
