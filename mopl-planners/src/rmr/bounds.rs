@@ -1,10 +1,12 @@
-//! RMR*'s search heuristic: lower bounds of the cost to the goal over the roadmap's transitions
-//! alone, collisions ignored. Within a contact any two of its transitions are joined straight
-//! (the joint distance between their retreats there), a change of contact costs C_t plus the
-//! retreats on either side; a vertex's bound is the cheapest straight way to one of its
-//! contact's transitions plus that transition's bound. Admissible and consistent (the joint
-//! distance obeys the triangle inequality and every motion is at least as long as the straight
-//! line).
+//! RMR*'s search heuristic: lower bounds of the cost to the goal, collisions ignored. A change
+//! of contact costs C_t plus the retreats on either side; within a contact two transitions are
+//! joined by the least way through their links and the shared roadmap ([`Inner`], from the
+//! roadmap's path lengths, [`Hops`]), or straight (the joint distance between their retreats)
+//! where there is no such table. A node's bound is the least, over its contact's transitions,
+//! of the roadmap's way to one of the transition's links, the link and the transition's bound
+//! ([`Reach`]), or the cheapest straight way plus that bound. Admissible and consistent: every
+//! way is at least as long as the table's lengths, which obey the triangle inequality along
+//! every edge, as the joint distance does.
 //!
 //! The bounds do not depend on the start, only on which placements are goals: the roadmap's
 //! [`Goalward`] table holds, per placement, every side's least cost to reach it (a Dijkstra per
@@ -12,9 +14,9 @@
 //! placements. The query's own start contact and its docking transitions are bounded on top
 //! ([`Bounds::new`]).
 
-use std::cell::OnceCell;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
+use std::sync::OnceLock;
 
 use mopl_core::space::joint_distance;
 use rayon::prelude::*;
@@ -413,6 +415,9 @@ impl Goalward {
                     .collect::<Vec<_>>()
             })
             .collect();
+        // The lengths within contacts served the rows alone (the largest part, 4 bytes per
+        // pair of sides of a contact).
+        layout.inner = None;
         Goalward {
             transition_cost,
             contacts,
@@ -645,14 +650,14 @@ pub(crate) struct Bounds<'a> {
     built: usize,
     start_contact: usize,
     /// Per roadmap contact, its [`Near`] sides, made when first asked for.
-    near: Vec<OnceCell<Near>>,
+    near: Vec<OnceLock<Near>>,
     /// The start contact's.
     start: Near,
     /// Per docking transition: the bounds of its sides.
     docking: Vec<[f64; 2]>,
     /// With the roadmap's [`Hops`]: per roadmap contact, its [`Reach`], made when first asked
     /// for.
-    reach: Vec<OnceCell<Reach>>,
+    reach: Vec<OnceLock<Reach>>,
     /// The cap outside the start contact, and inside it.
     cap: f64,
     start_cap: f64,
@@ -692,10 +697,10 @@ impl<'a> Bounds<'a> {
             nodes: roadmap.len(),
             built,
             start_contact,
-            near: (0..start_contact).map(|_| OnceCell::new()).collect(),
+            near: (0..start_contact).map(|_| OnceLock::new()).collect(),
             start: Near::new(Vec::new()),
             docking: Vec::new(),
-            reach: (0..start_contact).map(|_| OnceCell::new()).collect(),
+            reach: (0..start_contact).map(|_| OnceLock::new()).collect(),
             cap: f64::INFINITY,
             start_cap: f64::INFINITY,
             cache: (0..goal.len()).map(|_| Vec::new()).collect(),
@@ -706,13 +711,36 @@ impl<'a> Bounds<'a> {
         // untangle`], so it offers no shortcut the roadmap's bounds miss).
         let docking = &roadmap.transitions[built..];
         let grasp_side = |tr: &Transition| usize::from(tr.contacts[0] as usize == start_contact);
+        if let Some(hops) = bounds.hops() {
+            // The bounds of the grasp sides' links, in parallel, then cached: the search meets
+            // the same nodes.
+            let mut links: Vec<(u32, u32)> = docking
+                .iter()
+                .flat_map(|tr| {
+                    let g = grasp_side(tr);
+                    tr.links[g].iter().map(move |&m| (tr.contacts[g], m))
+                })
+                .filter(|&(_, m)| (m as usize) < roadmap.len())
+                .collect();
+            links.sort_unstable();
+            links.dedup();
+            let found: Vec<f64> = links
+                .par_iter()
+                .map(|&(c, m)| {
+                    let q = &roadmap.nodes[m as usize];
+                    bounds.reached(hops, c as usize, m as usize, q, f64::INFINITY)
+                })
+                .collect();
+            for (&(c, m), b) in links.iter().zip(found) {
+                bounds.cache_raw(c as usize, m as usize, b);
+            }
+        }
         let mut exits: Vec<(f64, f64)> = Vec::with_capacity(docking.len());
         for tr in docking {
             let g = grasp_side(tr);
             let c = tr.contacts[g] as usize;
             let mut a = bounds.raw(c, &tr.via[g], f64::INFINITY);
             if bounds.hops().is_some() {
-                // The links' bounds are cached: the search meets the same nodes.
                 let mut over = f64::INFINITY;
                 for &m in &tr.links[g] {
                     let q = &roadmap.nodes[m as usize];
@@ -879,6 +907,14 @@ impl<'a> Bounds<'a> {
             } else {
                 raw.min(self.cap)
             }
+    }
+
+    /// Caches `raw` as the unscaled bound of node `n` in contact `c`.
+    fn cache_raw(&mut self, c: usize, n: usize, raw: f64) {
+        if self.cache[c].is_empty() {
+            self.cache[c] = vec![f64::NAN; self.nodes];
+        }
+        self.cache[c][n] = raw;
     }
 
     /// The unscaled bound of node `n` (at `q`) in contact `c`, if below `limit` (as

@@ -569,8 +569,11 @@ fn search_and_build(
         // They are checked in parallel (the search waits on them alone), then the rest two
         // at a time (a fixed number, so the same edges are checked whatever the threads).
         let batch = |graph: &mut Graph, list: &[(Vertex, Vertex)]| {
-            let unknown: Vec<(Vertex, Vertex)> =
-                list.iter().copied().filter(|&(a, b)| !graph.known(a, b)).collect();
+            let unknown: Vec<(Vertex, Vertex)> = list
+                .iter()
+                .copied()
+                .filter(|&(a, b)| !graph.known(a, b))
+                .collect();
             let motions: Vec<Vec<Owned>> = unknown
                 .iter()
                 .map(|&(a, b)| {
@@ -595,8 +598,7 @@ fn search_and_build(
         let links: Vec<(Vertex, Vertex)> = edges.iter().copied().filter(link).collect();
         let mut colliding = batch(&mut graph, &links);
         if colliding.is_empty() {
-            let rest: Vec<(Vertex, Vertex)> =
-                edges.iter().copied().filter(|e| !link(e)).collect();
+            let rest: Vec<(Vertex, Vertex)> = edges.iter().copied().filter(|e| !link(e)).collect();
             for pair in rest.chunks(2) {
                 colliding = batch(&mut graph, pair);
                 if !colliding.is_empty() {
