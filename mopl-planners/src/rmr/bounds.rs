@@ -4,7 +4,7 @@
 //! roadmap's path lengths, [`Hops`]), or straight (the joint distance between their retreats)
 //! where there is no such table. A node's bound is the least, over its contact's transitions,
 //! of the roadmap's way to one of the transition's links, the link and the transition's bound
-//! ([`Reach`]), or the cheapest straight way plus that bound. Admissible and consistent: every
+//! ([`Bounds::reached`]), or the cheapest straight way plus that bound. Admissible and consistent: every
 //! way is at least as long as the table's lengths, which obey the triangle inequality along
 //! every edge, as the joint distance does.
 //!
@@ -347,12 +347,11 @@ pub(crate) struct Goalward {
     /// the memory; a lower bound stays one).
     rows: Vec<f32>,
     /// The shared roadmap's path lengths, when not too large ([`Hops`]), and per position
-    /// its side's links: `link_start[p]..link_start[p + 1]` in `link_node` and `link_length`
-    /// (the lengths rounded down).
+    /// its side's links with their lengths rounded down: `link_start[p]..link_start[p + 1]`
+    /// in `links`.
     hops: Option<Hops>,
     link_start: Vec<u32>,
-    link_node: Vec<u32>,
-    link_length: Vec<f32>,
+    links: Vec<(u32, f32)>,
 }
 
 impl Goalward {
@@ -375,33 +374,19 @@ impl Goalward {
                 .flat_map(|t| t.links.iter().flatten())
                 .all(|&m| m < n)
         });
-        let (mut link_start, mut link_node, mut link_length) = (vec![0], Vec::new(), Vec::new());
-        if hops.is_some() {
+        let (mut link_start, mut links) = (vec![0], Vec::new());
+        if let Some(hops) = &hops {
             for &id in &layout.ids {
                 let (t, s) = (id as usize / 2, id as usize % 2);
                 let tr = &roadmap.transitions[t];
-                for &m in &tr.links[s] {
-                    link_node.push(m);
-                    link_length.push(f32_below(joint_distance(
-                        &tr.via[s],
-                        &roadmap.nodes[m as usize],
-                    )));
-                }
-                link_start.push(link_node.len() as u32);
+                links.extend(tr.links[s].iter().map(|&m| {
+                    let l = joint_distance(&tr.via[s], &roadmap.nodes[m as usize]);
+                    (m, f32_below(l))
+                }));
+                link_start.push(links.len() as u32);
             }
-        }
-        if let Some(hops) = &hops {
-            let links: Vec<Vec<(u32, f32)>> = (0..layout.sides())
-                .map(|p| {
-                    let r = link_start[p] as usize..link_start[p + 1] as usize;
-                    link_node[r.clone()]
-                        .iter()
-                        .copied()
-                        .zip(link_length[r].iter().copied())
-                        .collect()
-                })
-                .collect();
-            layout.inner = Some(Inner::new(&layout, hops, |p| &links[p]));
+            let of = |p: usize| &links[link_start[p] as usize..link_start[p + 1] as usize];
+            layout.inner = Some(Inner::new(&layout, hops, of));
         }
         let rows: Vec<f32> = placements
             .par_iter()
@@ -426,8 +411,7 @@ impl Goalward {
             rows,
             hops,
             link_start,
-            link_node,
-            link_length,
+            links,
         }
     }
 
@@ -444,13 +428,28 @@ impl Goalward {
         self.hops.as_ref()
     }
 
+    /// The links of the side at position `p`, with their lengths (with [`Hops`] only).
+    fn links(&self, p: usize) -> &[(u32, f32)] {
+        &self.links[self.link_start[p] as usize..self.link_start[p + 1] as usize]
+    }
+
+    /// The shortest way from the node whose [`Hops`] row is `row` to the side at position
+    /// `p`: over the roadmap to one of its links, then the link.
+    fn through(&self, p: usize, row: &[f32]) -> f64 {
+        self.links(p)
+            .iter()
+            .map(|&(m, l)| f64::from(row[m as usize]) + f64::from(l))
+            .fold(f64::INFINITY, f64::min)
+    }
+
     /// Its memory, in bytes (the rows, the path lengths and the links; the layout is as large
     /// as the transitions' retreats).
     pub(crate) fn bytes(&self) -> usize {
         4 * self.rows.len()
             + 16 * self.layout.qs.len()
             + self.hops.as_ref().map_or(0, Hops::bytes)
-            + 4 * (self.link_start.len() + self.link_node.len() + self.link_length.len())
+            + 4 * self.link_start.len()
+            + 8 * self.links.len()
     }
 }
 
@@ -596,32 +595,6 @@ impl Near {
     }
 }
 
-/// One roadmap contact's sides, every one, with their links: a node's bound through a side is
-/// the shortest way over the shared roadmap ([`Hops`]) to one of the side's links, the link,
-/// and the side's bound. The first side a way from a node reaches is one of these, whatever
-/// it does after, so the least over them is a bound; and it is consistent, the roadmap's
-/// lengths obeying the triangle inequality along its edges.
-struct Reach {
-    /// The sides (named by their place in `start`).
-    near: Near,
-    /// Per side, its links: `start[k]..start[k + 1]` in `node` and `length`.
-    start: Vec<u32>,
-    node: Vec<u32>,
-    length: Vec<f64>,
-}
-
-impl Reach {
-    /// The shortest way from the node whose [`Hops`] row is `row` to side `k`.
-    fn to(&self, k: u32, row: &[f32]) -> f64 {
-        let r = self.start[k as usize] as usize..self.start[k as usize + 1] as usize;
-        self.node[r.clone()]
-            .iter()
-            .zip(&self.length[r])
-            .map(|(&m, &l)| f64::from(row[m as usize]) + l)
-            .fold(f64::INFINITY, f64::min)
-    }
-}
-
 /// The bounds are scaled down by this: the table's `f32` rounding and the sources' test could
 /// each leave a bound a few units in the last place of an `f32` above the exact one. Scaling
 /// keeps them consistent.
@@ -655,9 +628,9 @@ pub(crate) struct Bounds<'a> {
     start: Near,
     /// Per docking transition: the bounds of its sides.
     docking: Vec<[f64; 2]>,
-    /// With the roadmap's [`Hops`]: per roadmap contact, its [`Reach`], made when first asked
-    /// for.
-    reach: Vec<OnceLock<Reach>>,
+    /// With the roadmap's [`Hops`]: per roadmap contact, every one of its sides, named by
+    /// position, made when first asked for ([`Bounds::reached`]).
+    reach: Vec<OnceLock<Near>>,
     /// The cap outside the start contact, and inside it.
     cap: f64,
     start_cap: f64,
@@ -720,7 +693,6 @@ impl<'a> Bounds<'a> {
                     let g = grasp_side(tr);
                     tr.links[g].iter().map(move |&m| (tr.contacts[g], m))
                 })
-                .filter(|&(_, m)| (m as usize) < roadmap.len())
                 .collect();
             links.sort_unstable();
             links.dedup();
@@ -795,41 +767,34 @@ impl<'a> Bounds<'a> {
         }
     }
 
-    /// Roadmap contact `c`'s [`Reach`] (with [`Hops`] only).
-    fn reach(&self, c: usize) -> &Reach {
+    /// Every side of roadmap contact `c`, named by position (with [`Hops`] only).
+    fn reach(&self, c: usize) -> &Near {
         self.reach[c].get_or_init(|| {
-            let Source::Table(t, _) = &self.source else {
-                unreachable!("a reach needs the table");
-            };
-            let (layout, dof) = (&t.layout, t.layout.dof);
-            let r = layout.range(c);
+            let layout = self.source.layout();
+            let (r, dof) = (layout.range(c), layout.dof);
             let bound = self.source.contact(c);
-            let (mut sides, mut start) = (Vec::new(), vec![0u32]);
-            let (mut node, mut length) = (Vec::new(), Vec::new());
-            for (k, &b) in bound.iter().enumerate() {
-                let p = r.start + k;
-                let l = t.link_start[p] as usize..t.link_start[p + 1] as usize;
-                node.extend_from_slice(&t.link_node[l.clone()]);
-                length.extend(t.link_length[l].iter().map(|&x| f64::from(x)));
-                start.push(node.len() as u32);
-                sides.push((b, &layout.qs[p * dof..(p + 1) * dof], k as u32));
-            }
-            Reach {
-                near: Near::new(sides),
-                start,
-                node,
-                length,
-            }
+            let sides = r
+                .zip(bound)
+                .map(|(p, b)| (b, &layout.qs[p * dof..(p + 1) * dof], p as u32))
+                .collect();
+            Near::new(sides)
         })
     }
 
-    /// The unscaled bound of node `n` at `q` in roadmap contact `c` over the roadmap's paths
-    /// ([`Reach`]), if below `limit` (as [`Bounds::raw`]).
+    /// The unscaled bound of node `n` at `q` in roadmap contact `c` over the roadmap's paths,
+    /// if below `limit` (as [`Bounds::raw`]): the least over the contact's sides of the way
+    /// over the roadmap to one of the side's links, the link, and the side's bound. The first
+    /// side a way from the node reaches is one of them, whatever it does after, so the least
+    /// is a bound; and it is consistent, the roadmap's lengths obeying the triangle
+    /// inequality along its edges.
     fn reached(&self, hops: &Hops, c: usize, n: usize, q: &[f64], limit: f64) -> f64 {
-        let (reach, row) = (self.reach(c), hops.from(n));
+        let Source::Table(t, _) = &self.source else {
+            unreachable!("path lengths come with the table");
+        };
+        let (sides, row) = (self.reach(c), hops.from(n));
         // The straight way is a bound too, and keeps the rounded lengths from undercutting it.
-        let way = |k: u32, b: f64, straight: f64| straight.max(reach.to(k, row) + b);
-        let below = |l: f64| reach.near.below_by(q, l, way);
+        let way = |p: u32, b: f64, straight: f64| straight.max(t.through(p as usize, row) + b);
+        let below = |l: f64| sides.below_by(q, l, way);
         if limit >= self.cap {
             return below(self.cap).unwrap_or(self.cap);
         }

@@ -139,13 +139,12 @@ pub(crate) fn untangle(
     contacts: usize,
     transitions: &mut [Transition],
 ) {
-    let own = if hops.is_none() {
-        match Edges::new(nodes, neighbours) {
+    let own = match hops {
+        Some(_) => None,
+        None => match Edges::new(nodes, neighbours) {
             Some(edges) => Some(edges),
             None => return,
-        }
-    } else {
-        None
+        },
     };
     let mut best = Vec::new();
     for tr in transitions {
@@ -175,7 +174,7 @@ pub(crate) fn untangle(
                         kept.iter()
                             .all(|&(e, k)| f64::from(f32_below(best[k as usize])) <= d + e)
                     }
-                    (None, None) => true,
+                    (None, None) => unreachable!("the lengths are made above"),
                 };
                 if fits {
                     kept.push((d, m));
@@ -194,6 +193,26 @@ mod tests {
 
     use super::*;
 
+    /// Nodes at `points`, joined by the `pairs` (indices taken modulo their number).
+    fn roadmap(points: &[(f64, f64)], pairs: &[(usize, usize)]) -> (Vec<Vec<f64>>, Vec<Vec<u32>>) {
+        let n = points.len();
+        let nodes: Vec<Vec<f64>> = points.iter().map(|&(x, y)| vec![x, y]).collect();
+        let mut neighbours = vec![Vec::new(); n];
+        for (a, b) in pairs
+            .iter()
+            .map(|(a, b)| (a % n, b % n))
+            .filter(|(a, b)| a != b)
+        {
+            neighbours[a].push(b as u32);
+            neighbours[b].push(a as u32);
+        }
+        for list in &mut neighbours {
+            list.sort_unstable();
+            list.dedup();
+        }
+        (nodes, neighbours)
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(64))]
 
@@ -204,17 +223,8 @@ mod tests {
             points in prop::collection::vec((-1.0..1.0f64, -1.0..1.0f64), 1..24),
             pairs in prop::collection::vec((0..24usize, 0..24usize), 0..60),
         ) {
-            let n = points.len();
-            let nodes: Vec<Vec<f64>> = points.iter().map(|&(x, y)| vec![x, y]).collect();
-            let mut neighbours = vec![Vec::new(); n];
-            for (a, b) in pairs.into_iter().map(|(a, b)| (a % n, b % n)).filter(|(a, b)| a != b) {
-                neighbours[a].push(b as u32);
-                neighbours[b].push(a as u32);
-            }
-            for list in &mut neighbours {
-                list.sort_unstable();
-                list.dedup();
-            }
+            let (nodes, neighbours) = roadmap(&points, &pairs);
+            let n = nodes.len();
             let mut want = vec![vec![f64::INFINITY; n]; n];
             for a in 0..n {
                 want[a][a] = 0.0;
@@ -248,17 +258,8 @@ mod tests {
             pairs in prop::collection::vec((0..16usize, 0..16usize), 0..40),
             sides in prop::collection::vec(((-1.0..1.0f64, -1.0..1.0f64), prop::collection::vec(0..16u32, 0..6)), 1..6),
         ) {
-            let n = points.len();
-            let nodes: Vec<Vec<f64>> = points.iter().map(|&(x, y)| vec![x, y]).collect();
-            let mut neighbours = vec![Vec::new(); n];
-            for (a, b) in pairs.into_iter().map(|(a, b)| (a % n, b % n)).filter(|(a, b)| a != b) {
-                neighbours[a].push(b as u32);
-                neighbours[b].push(a as u32);
-            }
-            for list in &mut neighbours {
-                list.sort_unstable();
-                list.dedup();
-            }
+            let (nodes, neighbours) = roadmap(&points, &pairs);
+            let n = nodes.len();
             let transitions: Vec<Transition> = sides
                 .into_iter()
                 .map(|((x, y), links)| {

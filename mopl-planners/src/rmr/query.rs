@@ -5,7 +5,7 @@
 //! A*; on the shared roadmap's edges, free without the object, only the object's pairs are
 //! tested), and the path's simplification within each contact.
 
-use std::cell::{Cell, OnceCell, RefCell};
+use std::cell::OnceCell;
 use std::collections::HashSet;
 use std::time::Instant;
 
@@ -261,21 +261,6 @@ impl Graph<'_> {
         }
     }
 
-    /// Is the edge from `a` to `b` free? Cached. A change of contact checks the retreats on
-    /// either side, which the build left to the queries that use them.
-    fn check(&mut self, a: Vertex, b: Vertex, free: &mut dyn FnMut(Motion) -> bool) -> bool {
-        let e = key(a, b);
-        if self.free.contains(&e) {
-            return true;
-        }
-        if self.invalid.contains(&e) {
-            return false;
-        }
-        let ok = self.motions(a, b).into_iter().flatten().all(&mut *free);
-        self.record(a, b, ok);
-        ok
-    }
-
     /// Is the edge from `a` to `b` known free or colliding?
     fn known(&self, a: Vertex, b: Vertex) -> bool {
         let e = key(a, b);
@@ -517,30 +502,9 @@ fn search_and_build(
     };
     graph.near_invalid = vec![false; graph.vertex_count()];
     let mut search = Lpa::new(&mut graph, Vertex::Start);
-    let mut out = QueryOutcome::default();
-    let mut checker = Checker::new(problem);
-    out.searches = 1;
-    let removed = RefCell::new(Vec::new());
-    let checked = Cell::new(0);
-    let mut free = |m: Motion| {
-        checked.set(checked.get() + 1);
-        let sigma = &roadmap.contacts[m.contact as usize];
-        let ok = edge_free(
-            problem,
-            contacts,
-            &mut checker,
-            sigma,
-            (m.from, m.to),
-            m.shared,
-        );
-        if !ok {
-            removed.borrow_mut().push(RemovedEdge {
-                contact: *sigma,
-                from: m.from.to_vec(),
-                to: m.to.to_vec(),
-            });
-        }
-        ok
+    let mut out = QueryOutcome {
+        searches: 1,
+        ..QueryOutcome::default()
     };
     // Search, check the path found, drop the edges that collide, search again (the search
     // repairing itself where they were): each round drops one, so it ends, with the cheapest
@@ -556,51 +520,24 @@ fn search_and_build(
             Found::Path(path, g) => (path, g),
             Found::None | Found::Timeout => break None,
             Found::Check(a, b) => {
-                if !graph.check(a, b, &mut free) {
+                if !check(problem, contacts, &mut graph, &[(a, b)], &mut out).is_empty() {
                     search.remove(&mut graph, a, b);
                 }
                 continue;
             }
         };
         // The links between a transition and the roadmap, and the retreats, collide most
-        // often: all of them are checked first, then the rest up to the first collision.
+        // often: all of them are checked first, in parallel (the search waits on them alone),
+        // then the rest two at a time up to the first collision (a fixed number, so the same
+        // edges are checked whatever the threads).
         let link = |&(a, b): &(Vertex, Vertex)| is_link(a, b);
         let edges: Vec<(Vertex, Vertex)> = path.windows(2).map(|w| (w[0], w[1])).collect();
-        // They are checked in parallel (the search waits on them alone), then the rest two
-        // at a time (a fixed number, so the same edges are checked whatever the threads).
-        let batch = |graph: &mut Graph, list: &[(Vertex, Vertex)]| {
-            let unknown: Vec<(Vertex, Vertex)> = list
-                .iter()
-                .copied()
-                .filter(|&(a, b)| !graph.known(a, b))
-                .collect();
-            let motions: Vec<Vec<Owned>> = unknown
-                .iter()
-                .map(|&(a, b)| {
-                    let list = graph.motions(a, b).into_iter().flatten();
-                    list.map(|m| (m.contact, m.from.to_vec(), m.to.to_vec(), m.shared))
-                        .collect()
-                })
-                .collect();
-            let verdicts = check_all(problem, contacts, &roadmap.contacts, &motions);
-            let mut colliding = Vec::new();
-            for (&(a, b), (count, bad)) in unknown.iter().zip(verdicts) {
-                checked.set(checked.get() + count);
-                let ok = bad.is_none();
-                if let Some(edge) = bad {
-                    removed.borrow_mut().push(edge);
-                    colliding.push((a, b));
-                }
-                graph.record(a, b, ok);
-            }
-            colliding
-        };
         let links: Vec<(Vertex, Vertex)> = edges.iter().copied().filter(link).collect();
-        let mut colliding = batch(&mut graph, &links);
+        let mut colliding = check(problem, contacts, &mut graph, &links, &mut out);
         if colliding.is_empty() {
             let rest: Vec<(Vertex, Vertex)> = edges.iter().copied().filter(|e| !link(e)).collect();
             for pair in rest.chunks(2) {
-                colliding = batch(&mut graph, pair);
+                colliding = check(problem, contacts, &mut graph, pair, &mut out);
                 if !colliding.is_empty() {
                     break;
                 }
@@ -614,8 +551,6 @@ fn search_and_build(
         }
         out.searches += 1;
     };
-    out.checked = checked.get();
-    out.removed = removed.into_inner();
     let Some((path, _)) = found else {
         return out;
     };
@@ -747,6 +682,43 @@ fn motion(
 
 /// A motion of an edge, owned: its contact, ends, and whether it is a shared roadmap edge.
 type Owned = (u32, Vec<f64>, Vec<f64>, bool);
+
+/// Checks those of `edges` not known yet, in parallel, and records them in `graph` (a change
+/// of contact checks the retreats on either side, which the build left to the queries that
+/// use them); counts the motions checked and lists the colliding ones in `out`. The edges
+/// found colliding.
+fn check(
+    problem: &Problem,
+    contacts: &RigidContacts,
+    graph: &mut Graph,
+    edges: &[(Vertex, Vertex)],
+    out: &mut QueryOutcome,
+) -> Vec<(Vertex, Vertex)> {
+    let unknown: Vec<(Vertex, Vertex)> = edges
+        .iter()
+        .copied()
+        .filter(|&(a, b)| !graph.known(a, b))
+        .collect();
+    let motions: Vec<Vec<Owned>> = unknown
+        .iter()
+        .map(|&(a, b)| {
+            let list = graph.motions(a, b).into_iter().flatten();
+            list.map(|m| (m.contact, m.from.to_vec(), m.to.to_vec(), m.shared))
+                .collect()
+        })
+        .collect();
+    let verdicts = check_all(problem, contacts, &graph.roadmap.contacts, &motions);
+    let mut colliding = Vec::new();
+    for (&(a, b), (count, bad)) in unknown.iter().zip(verdicts) {
+        out.checked += count;
+        graph.record(a, b, bad.is_none());
+        if let Some(edge) = bad {
+            out.removed.push(edge);
+            colliding.push((a, b));
+        }
+    }
+    colliding
+}
 
 /// Checks edges, each its motions in order up to the first that collides, the edges in
 /// parallel: per edge, the motions checked and the one that collided.
