@@ -189,15 +189,8 @@ impl<'a> Checker<'a> {
         let Some(first) = waypoints.first() else {
             return true;
         };
-        let n = waypoints.len() - 1;
-        let mut denom = 2;
-        while denom <= n.min(PROBES) {
-            for k in (1..denom).step_by(2) {
-                if !self.free_in(&waypoints[k * n / denom], scope) {
-                    return false;
-                }
-            }
-            denom *= 2;
+        if !self.waypoints_probes_free(waypoints, scope) {
+            return false;
         }
         let cap = waypoints
             .windows(2)
@@ -214,6 +207,37 @@ impl<'a> Checker<'a> {
             }
         }
         true
+    }
+
+    /// Discrete checks at some of `waypoints` (at most [`PROBES`]), coarse to fine.
+    fn waypoints_probes_free(&mut self, waypoints: &[Config], scope: &Scope) -> bool {
+        let n = waypoints.len().saturating_sub(1);
+        let mut denom = 2;
+        while denom <= n.min(PROBES) {
+            for k in (1..denom).step_by(2) {
+                if !self.free_in(&waypoints[k * n / denom], scope) {
+                    return false;
+                }
+            }
+            denom *= 2;
+        }
+        true
+    }
+
+    /// The discrete probes that [`Checker::line_free`] (two waypoints) or
+    /// [`Checker::path_free`] (more) start with, without the continuous pass: false means the
+    /// motion collides; true is no proof of freedom. A screen far cheaper than the check
+    /// where most motions are free.
+    pub fn motion_passes_probes(&mut self, waypoints: &[Config], scope: &Scope) -> bool {
+        match waypoints {
+            [] | [_] => true,
+            [a, b] => {
+                let n = steps(a, b, self.problem.resolution);
+                let mut c = a.clone();
+                self.probes_free(a, b, n, scope, &mut c)
+            }
+            _ => self.waypoints_probes_free(waypoints, scope),
+        }
     }
 
     /// Discrete checks inside the line from `a` to `b` (`n` resolution steps long), coarse to

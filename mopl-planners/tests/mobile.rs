@@ -244,3 +244,41 @@ fn walking_a_path_is_sound_and_not_vacuous() {
     }
     assert!(free > 20 && blocked > 20, "{free} free, {blocked} blocked");
 }
+
+#[test]
+fn probes_reject_only_motions_the_check_rejects() {
+    // Checker::motion_passes_probes is RMR*'s screen before its checks: a motion failing it
+    // must fail line_free and path_free too (so an edge it drops collides), and it must fail
+    // some motions, else it screens nothing.
+    use rand::{RngExt, SeedableRng};
+    let p = mobile_blocked();
+    let mut checker = mopl_planners::extend::Checker::new(&p);
+    let scope = checker.scope(&mopl_core::Contact::Free);
+    let mut rng = mopl_core::Rng::seed_from_u64(11);
+    let (mut screened_out, mut passed_but_blocked) = (0, 0);
+    for _ in 0..300 {
+        let at = |rng: &mut mopl_core::Rng| mopl_core::Config {
+            robot: vec![rng.random_range(-2.3..2.3), rng.random_range(-2.3..2.3)],
+            objects: p.start.objects.clone(),
+        };
+        let (a, b) = (at(&mut rng), at(&mut rng));
+        let n = mopl_planners::extend::steps(&a, &b, p.resolution);
+        let path: Vec<_> = (0..=n).map(|k| a.lerp(&b, k as f64 / n as f64)).collect();
+        let line = [a.clone(), b.clone()];
+        for (waypoints, free) in [
+            (&line[..], checker.line_free(&a, &b, &scope)),
+            (&path[..], checker.path_free(&path, &scope)),
+        ] {
+            if !checker.motion_passes_probes(waypoints, &scope) {
+                screened_out += 1;
+                assert!(!free, "the probes failed a free motion {a:?} → {b:?}");
+            } else if !free {
+                passed_but_blocked += 1;
+            }
+        }
+    }
+    assert!(
+        screened_out > 20,
+        "{screened_out} motions failed the probes, {passed_but_blocked} passed them and collide"
+    );
+}

@@ -1,9 +1,10 @@
 //! RMR*'s query phase: the start's docking roadmap (the shared PRM*'s nodes tested for the start
 //! placement, the start joined to its nearest ones, transitions to every sampled grasp), a
 //! search for the cheapest path into the goal region with lazy collision checking (the path
-//! found is checked, its colliding edges dropped and the search repaired: Lifelong Planning
-//! A*; on the shared roadmap's edges, free without the object, only the object's pairs are
-//! tested), and the path's simplification within each contact.
+//! found is checked, its links screened by discrete probes first, its colliding edges dropped
+//! and the search repaired: Lifelong Planning A*; on the shared roadmap's edges, free without
+//! the object, only the object's pairs are tested), and the path's simplification within each
+//! contact.
 
 use std::cell::OnceCell;
 use std::collections::HashSet;
@@ -47,6 +48,8 @@ pub struct QueryOutcome {
     pub removed: Vec<RemovedEdge>,
     /// Edges checked.
     pub checked: u64,
+    /// Edges screened by discrete probes before any was checked (see [`query`]).
+    pub screened: u64,
 }
 
 /// An edge the lazy search found colliding: the motion from `from` to `to` in `contact`.
@@ -100,6 +103,8 @@ struct Graph<'r> {
     /// the search a hash lookup per edge it looks at.
     near_invalid: Vec<bool>,
     free: HashSet<(Vertex, Vertex)>,
+    /// Edges whose probes found no collision (not yet known free).
+    screened: HashSet<(Vertex, Vertex)>,
     /// The search heuristic.
     bounds: Bounds<'r>,
     /// Per shared roadmap node, the lengths of its edges (in `neighbours` order), once asked.
@@ -261,16 +266,21 @@ impl Graph<'_> {
         }
     }
 
-    /// Is the edge from `a` to `b` known free or colliding?
-    fn known(&self, a: Vertex, b: Vertex) -> bool {
+    /// Is the edge from `a` to `b` known free or colliding (after a `test`)?
+    fn known(&self, a: Vertex, b: Vertex, test: Test) -> bool {
         let e = key(a, b);
-        self.free.contains(&e) || self.invalid.contains(&e)
+        self.free.contains(&e)
+            || self.invalid.contains(&e)
+            || (test == Test::Probes && self.screened.contains(&e))
     }
 
-    /// Records the edge from `a` to `b` as checked, free or not.
-    fn record(&mut self, a: Vertex, b: Vertex, ok: bool) {
+    /// Records the edge from `a` to `b` as passing `test` or colliding.
+    fn record(&mut self, a: Vertex, b: Vertex, test: Test, ok: bool) {
         if ok {
-            self.free.insert(key(a, b));
+            match test {
+                Test::Probes => self.screened.insert(key(a, b)),
+                Test::Full => self.free.insert(key(a, b)),
+            };
         } else {
             self.invalid.insert(key(a, b));
             let (i, j) = (self.index(a), self.index(b));
@@ -497,6 +507,7 @@ fn search_and_build(
         invalid: HashSet::new(),
         near_invalid: Vec::new(),
         free: HashSet::new(),
+        screened: HashSet::new(),
         bounds,
         lengths: (0..roadmap.len()).map(|_| OnceCell::new()).collect(),
     };
@@ -520,24 +531,38 @@ fn search_and_build(
             Found::Path(path, g) => (path, g),
             Found::None | Found::Timeout => break None,
             Found::Check(a, b) => {
-                if !check(problem, contacts, &mut graph, &[(a, b)], &mut out).is_empty() {
+                let edge = [(a, b)];
+                if !check(problem, contacts, &mut graph, &edge, Test::Full, &mut out).is_empty() {
                     search.remove(&mut graph, a, b);
                 }
                 continue;
             }
         };
         // The links between a transition and the roadmap, and the retreats, collide most
-        // often: all of them are checked first, in parallel (the search waits on them alone),
+        // often: all of them are tested first, in parallel (the search waits on them alone),
         // then the rest two at a time up to the first collision (a fixed number, so the same
-        // edges are checked whatever the threads).
+        // edges are checked whatever the threads). The links are screened by their discrete
+        // probes before any is checked: a colliding link nearly always fails a probe, and
+        // while a free link's check costs ten to twenty times its probes, most paths have a
+        // colliding link, which would waste the checks of their free ones.
         let link = |&(a, b): &(Vertex, Vertex)| is_link(a, b);
         let edges: Vec<(Vertex, Vertex)> = path.windows(2).map(|w| (w[0], w[1])).collect();
         let links: Vec<(Vertex, Vertex)> = edges.iter().copied().filter(link).collect();
-        let mut colliding = check(problem, contacts, &mut graph, &links, &mut out);
+        let mut colliding = check(
+            problem,
+            contacts,
+            &mut graph,
+            &links,
+            Test::Probes,
+            &mut out,
+        );
+        if colliding.is_empty() {
+            colliding = check(problem, contacts, &mut graph, &links, Test::Full, &mut out);
+        }
         if colliding.is_empty() {
             let rest: Vec<(Vertex, Vertex)> = edges.iter().copied().filter(|e| !link(e)).collect();
             for pair in rest.chunks(2) {
-                colliding = check(problem, contacts, &mut graph, pair, &mut out);
+                colliding = check(problem, contacts, &mut graph, pair, Test::Full, &mut out);
                 if !colliding.is_empty() {
                     break;
                 }
@@ -683,21 +708,31 @@ fn motion(
 /// A motion of an edge, owned: its contact, ends, and whether it is a shared roadmap edge.
 type Owned = (u32, Vec<f64>, Vec<f64>, bool);
 
-/// Checks those of `edges` not known yet, in parallel, and records them in `graph` (a change
-/// of contact checks the retreats on either side, which the build left to the queries that
-/// use them); counts the motions checked and lists the colliding ones in `out`. The edges
+/// How an edge's motions are tested.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Test {
+    /// The discrete probes the check starts with: a failure is a collision, a pass no proof.
+    Probes,
+    /// The continuous check.
+    Full,
+}
+
+/// Tests those of `edges` not known yet, in parallel, and records them in `graph` (a change
+/// of contact tests the retreats on either side, which the build left to the queries that
+/// use them); counts the motions tested and lists the colliding ones in `out`. The edges
 /// found colliding.
 fn check(
     problem: &Problem,
     contacts: &RigidContacts,
     graph: &mut Graph,
     edges: &[(Vertex, Vertex)],
+    test: Test,
     out: &mut QueryOutcome,
 ) -> Vec<(Vertex, Vertex)> {
     let unknown: Vec<(Vertex, Vertex)> = edges
         .iter()
         .copied()
-        .filter(|&(a, b)| !graph.known(a, b))
+        .filter(|&(a, b)| !graph.known(a, b, test))
         .collect();
     let motions: Vec<Vec<Owned>> = unknown
         .iter()
@@ -707,11 +742,14 @@ fn check(
                 .collect()
         })
         .collect();
-    let verdicts = check_all(problem, contacts, &graph.roadmap.contacts, &motions);
+    let verdicts = check_all(problem, contacts, &graph.roadmap.contacts, &motions, test);
     let mut colliding = Vec::new();
     for (&(a, b), (count, bad)) in unknown.iter().zip(verdicts) {
-        out.checked += count;
-        graph.record(a, b, bad.is_none());
+        match test {
+            Test::Probes => out.screened += count,
+            Test::Full => out.checked += count,
+        }
+        graph.record(a, b, test, bad.is_none());
         if let Some(edge) = bad {
             out.removed.push(edge);
             colliding.push((a, b));
@@ -727,6 +765,7 @@ fn check_all(
     contacts: &RigidContacts,
     states: &[ContactState],
     edges: &[Vec<Owned>],
+    test: Test,
 ) -> Vec<(u64, Option<RemovedEdge>)> {
     edges
         .par_iter()
@@ -737,7 +776,7 @@ fn check_all(
                 for (c, from, to, shared) in motions {
                     count += 1;
                     let sigma = &states[*c as usize];
-                    if !edge_free(problem, contacts, checker, sigma, (from, to), *shared) {
+                    if !edge_passes(problem, contacts, checker, sigma, (from, to), *shared, test) {
                         let (from, to) = (from.clone(), to.clone());
                         return (
                             count,
@@ -761,8 +800,21 @@ pub(crate) fn edge_free(
     contacts: &RigidContacts,
     checker: &mut Checker,
     sigma: &ContactState,
+    ends: (&[f64], &[f64]),
+    shared: bool,
+) -> bool {
+    edge_passes(problem, contacts, checker, sigma, ends, shared, Test::Full)
+}
+
+/// Does the motion from `a` to `b` in contact `sigma` pass `test`?
+fn edge_passes(
+    problem: &Problem,
+    contacts: &RigidContacts,
+    checker: &mut Checker,
+    sigma: &ContactState,
     (a, b): (&[f64], &[f64]),
     shared: bool,
+    test: Test,
 ) -> bool {
     let contact = contacts.contact(sigma);
     let scope = if shared {
@@ -771,6 +823,9 @@ pub(crate) fn edge_free(
         checker.scope(&contact)
     };
     let path = motion(problem, contacts, sigma, a, b);
+    if test == Test::Probes {
+        return checker.motion_passes_probes(&path, &scope);
+    }
     match path.as_slice() {
         [from, to] => checker.line_free(from, to, &scope),
         _ => checker.path_free(&path, &scope),
