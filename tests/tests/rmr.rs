@@ -290,10 +290,11 @@ fn lazy_checking_removes_only_colliding_edges_and_keeps_a_valid_path() {
 }
 
 #[test]
-fn searches_that_check_links_as_they_settle_find_the_lazy_rounds_cheapest_path() {
+fn searches_that_screen_links_as_they_settle_find_the_lazy_rounds_cheapest_path() {
     // Without post-processing the cost is the search's: every round returns the cheapest path
-    // over the edges not known to collide, so checking links from the first search on (0 lazy
-    // rounds) or never ends at the same cost, with fewer searches or fewer checks.
+    // over the edges not known to collide, so screening links as they settle from the first
+    // search on (0 lazy rounds) or never ends at the same cost, with fewer searches or fewer
+    // screens.
     let b = task(2, 6);
     let p = &b.problem;
     let with = |lazy_rounds: u64| {
@@ -322,8 +323,17 @@ fn searches_that_check_links_as_they_settle_find_the_lazy_rounds_cheapest_path()
         lazy.searches > 1,
         "the lazy rounds dropped edges (else this shows nothing)"
     );
-    assert!(settling.searches < lazy.searches);
-    assert!(settling.checked > lazy.checked);
+    let figures = format!(
+        "settling: {} searches, {} screened, {} checked; lazy: {} searches, {} screened, {} checked",
+        settling.searches,
+        settling.screened,
+        settling.checked,
+        lazy.searches,
+        lazy.screened,
+        lazy.checked
+    );
+    assert!(settling.searches < lazy.searches, "{figures}");
+    assert!(settling.screened > lazy.screened, "{figures}");
 }
 
 #[test]

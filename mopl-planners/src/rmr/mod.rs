@@ -48,11 +48,13 @@ pub struct RmrStarParams {
     /// (m): the empty hand backs off along its approach, the held object is lifted. 0: links
     /// start at the transition itself, as in the paper.
     pub retreat: f64,
-    /// Lazy searches a query runs (each checks only the path it finds) before its searches
-    /// also check the links and retreats as they settle them; by default never. Repaired
-    /// searches are cheap, checks are not: where many links collide, checking as they settle
-    /// (a few rounds) checked over ten times the links the lazy rounds do and took three times
-    /// as long (rmr_cube_7 at n = 25, seed 14: 33 406 checks in 5.9 s against 2 014 in 1.8 s).
+    /// Searches a query runs that only check the path they find before its searches also
+    /// screen the links and retreats by their discrete probes as they settle them; by default
+    /// none, `u64::MAX` for purely lazy searches as in the paper. Either way the path found is
+    /// checked and the answer is the same, the cheapest path over free edges. Where many
+    /// links collide, screening as they settle drops them before they make a path, in a few
+    /// rounds instead of hundreds (rmr_cube_7 at n = 25, seed 14: 4 searches instead of 195,
+    /// 0.12 s instead of 0.29 s); a screen costs a tenth of a free link's check.
     pub lazy_rounds: u64,
     /// A roadmap file (written by `mopl roadmap`, relative to the scenario file) to query
     /// instead of building a roadmap per run. The scenario loader reads it.
@@ -69,7 +71,7 @@ impl Default for RmrStarParams {
             gripper: GripperParams::default(),
             placements: Vec::new(),
             retreat: 0.1,
-            lazy_rounds: u64::MAX,
+            lazy_rounds: 0,
             roadmap: None,
         }
     }

@@ -70,7 +70,7 @@ pub struct QueryParams {
     pub transition_cost: f64,
     /// Random shortcut attempts per contact of the path (0: no post-processing).
     pub shortcuts: usize,
-    /// Lazy searches before the searches also check links and retreats as they settle them.
+    /// Searches before the searches also screen links and retreats as they settle them.
     pub lazy_rounds: u64,
     /// The run's seed (for the docking transitions and the shortcuts).
     pub seed: u64,
@@ -352,9 +352,11 @@ impl lpa::Graph for Graph<'_> {
         self.bound(v, near)
     }
 
-    /// Links and retreats, unless known free (those known to collide are no edges).
+    /// Links and retreats, unless screened or known free (those known to collide are no
+    /// edges).
     fn unchecked(&self, from: Vertex, to: Vertex) -> bool {
-        is_link(from, to) && !self.free.contains(&key(from, to))
+        let e = key(from, to);
+        is_link(from, to) && !self.free.contains(&e) && !self.screened.contains(&e)
     }
 }
 
@@ -519,9 +521,10 @@ fn search_and_build(
     };
     // Search, check the path found, drop the edges that collide, search again (the search
     // repairing itself where they were): each round drops one, so it ends, with the cheapest
-    // path over free edges. After `lazy_rounds` (by default never) the searches check the
-    // links and retreats as they settle (the edges that mostly collide), so that each of the
-    // rounds left drops at least a shared roadmap edge: fewer rounds, more checks.
+    // path over free edges. After `lazy_rounds` (by default at once) the searches screen the
+    // links and retreats by their probes as they settle them (the edges that mostly collide,
+    // and a colliding one nearly always fails a probe), so that the paths found seldom
+    // collide: a few rounds instead of hundreds where many links collide.
     let found = loop {
         if params.deadline.is_some_and(|d| Instant::now() >= d) {
             break None;
@@ -532,7 +535,7 @@ fn search_and_build(
             Found::None | Found::Timeout => break None,
             Found::Check(a, b) => {
                 let edge = [(a, b)];
-                if !check(problem, contacts, &mut graph, &edge, Test::Full, &mut out).is_empty() {
+                if !check(problem, contacts, &mut graph, &edge, Test::Probes, &mut out).is_empty() {
                     search.remove(&mut graph, a, b);
                 }
                 continue;
