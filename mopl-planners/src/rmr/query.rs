@@ -48,7 +48,8 @@ pub struct QueryOutcome {
     pub removed: Vec<RemovedEdge>,
     /// Edges checked.
     pub checked: u64,
-    /// Edges screened by discrete probes before any was checked (see [`query`]).
+    /// Edges screened by their discrete probes: as the searches settle them, and a path's
+    /// links before they are checked.
     pub screened: u64,
 }
 
