@@ -210,24 +210,39 @@ fn same_seed_same_plan() {
     );
 }
 
+/// `count` straight lines between random configurations of mobile_blocked's robot (drawn
+/// from `seed`), each with its resolution steps as waypoints.
+fn random_lines(
+    p: &mopl_core::Problem,
+    seed: u64,
+    count: usize,
+) -> Vec<(mopl_core::Config, mopl_core::Config, Vec<mopl_core::Config>)> {
+    use rand::{RngExt, SeedableRng};
+    let mut rng = mopl_core::Rng::seed_from_u64(seed);
+    let mut at = || mopl_core::Config {
+        robot: vec![rng.random_range(-2.3..2.3), rng.random_range(-2.3..2.3)],
+        objects: p.start.objects.clone(),
+    };
+    (0..count)
+        .map(|_| {
+            let (a, b) = (at(), at());
+            let n = mopl_planners::extend::steps(&a, &b, p.resolution);
+            let path = (0..=n).map(|k| a.lerp(&b, k as f64 / n as f64)).collect();
+            (a, b, path)
+        })
+        .collect()
+}
+
 #[test]
 fn walking_a_path_is_sound_and_not_vacuous() {
     // Checker::path_free over a straight line cut into resolution steps: when it says free,
     // every point of the line, sampled 40 times finer, is free; and some lines are not.
-    use rand::{RngExt, SeedableRng};
     let p = mobile_blocked();
     let mut checker = mopl_planners::extend::Checker::new(&p);
     let scope = checker.scope(&mopl_core::Contact::Free);
-    let mut rng = mopl_core::Rng::seed_from_u64(9);
     let (mut free, mut blocked) = (0, 0);
-    for _ in 0..300 {
-        let at = |rng: &mut mopl_core::Rng| mopl_core::Config {
-            robot: vec![rng.random_range(-2.3..2.3), rng.random_range(-2.3..2.3)],
-            objects: p.start.objects.clone(),
-        };
-        let (a, b) = (at(&mut rng), at(&mut rng));
-        let n = mopl_planners::extend::steps(&a, &b, p.resolution);
-        let path: Vec<_> = (0..=n).map(|k| a.lerp(&b, k as f64 / n as f64)).collect();
+    for (a, b, path) in random_lines(&p, 9, 300) {
+        let n = path.len() - 1;
         if checker.path_free(&path, &scope) {
             free += 1;
             for k in 0..=40 * n {
@@ -250,20 +265,11 @@ fn probes_reject_only_motions_the_check_rejects() {
     // Checker::motion_passes_probes is RMR*'s screen before its checks: a motion failing it
     // must fail line_free and path_free too (so an edge it drops collides), and it must fail
     // some motions, else it screens nothing.
-    use rand::{RngExt, SeedableRng};
     let p = mobile_blocked();
     let mut checker = mopl_planners::extend::Checker::new(&p);
     let scope = checker.scope(&mopl_core::Contact::Free);
-    let mut rng = mopl_core::Rng::seed_from_u64(11);
     let (mut screened_out, mut passed_but_blocked) = (0, 0);
-    for _ in 0..300 {
-        let at = |rng: &mut mopl_core::Rng| mopl_core::Config {
-            robot: vec![rng.random_range(-2.3..2.3), rng.random_range(-2.3..2.3)],
-            objects: p.start.objects.clone(),
-        };
-        let (a, b) = (at(&mut rng), at(&mut rng));
-        let n = mopl_planners::extend::steps(&a, &b, p.resolution);
-        let path: Vec<_> = (0..=n).map(|k| a.lerp(&b, k as f64 / n as f64)).collect();
+    for (a, b, path) in random_lines(&p, 11, 300) {
         let line = [a.clone(), b.clone()];
         for (waypoints, free) in [
             (&line[..], checker.line_free(&a, &b, &scope)),

@@ -4,9 +4,9 @@
 //! roadmap's path lengths, [`Hops`]), or straight (the joint distance between their retreats)
 //! where there is no such table. A node's bound is the least, over its contact's transitions,
 //! of the roadmap's way to one of the transition's links, the link and the transition's bound
-//! ([`Bounds::reached`]), or the cheapest straight way plus that bound. Admissible and consistent: every
-//! way is at least as long as the table's lengths, which obey the triangle inequality along
-//! every edge, as the joint distance does.
+//! ([`Bounds::reached`]), or the cheapest straight way plus that bound. Admissible and
+//! consistent: every way is at least as long as the table's lengths, which obey the triangle
+//! inequality along every edge, as the joint distance does.
 //!
 //! The bounds do not depend on the start, only on which placements are goals: the roadmap's
 //! [`Goalward`] table holds, per placement, every side's least cost to reach it (a Dijkstra per

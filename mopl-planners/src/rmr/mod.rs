@@ -54,7 +54,8 @@ pub struct RmrStarParams {
     /// checked and the answer is the same, the cheapest path over free edges. Where many
     /// links collide, screening as they settle drops them before they make a path, in a few
     /// rounds instead of hundreds (rmr_cube_7 at n = 25, seed 14: 4 searches instead of 195,
-    /// 0.12 s instead of 0.29 s); a screen costs a tenth of a free link's check.
+    /// 0.12 s instead of 0.29 s); a screen that passes takes about 0.02 ms, a free link's
+    /// check 0.3–1 ms.
     pub lazy_rounds: u64,
     /// A roadmap file (written by `mopl roadmap`, relative to the scenario file) to query
     /// instead of building a roadmap per run. The scenario loader reads it.

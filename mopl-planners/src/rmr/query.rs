@@ -353,11 +353,9 @@ impl lpa::Graph for Graph<'_> {
         self.bound(v, near)
     }
 
-    /// Links and retreats, unless screened or known free (those known to collide are no
-    /// edges).
+    /// Links and retreats not yet screened (those known to collide are no edges).
     fn unchecked(&self, from: Vertex, to: Vertex) -> bool {
-        let e = key(from, to);
-        is_link(from, to) && !self.free.contains(&e) && !self.screened.contains(&e)
+        is_link(from, to) && !self.known(from, to, Test::Probes)
     }
 }
 
@@ -547,8 +545,9 @@ fn search_and_build(
         // then the rest two at a time up to the first collision (a fixed number, so the same
         // edges are checked whatever the threads). The links are screened by their discrete
         // probes before any is checked: a colliding link nearly always fails a probe, and
-        // while a free link's check costs ten to twenty times its probes, most paths have a
-        // colliding link, which would waste the checks of their free ones.
+        // while a free link's check costs 15 to 40 times its probes (rmr_cube_7: 0.02 ms
+        // against 0.3–1 ms), a path with a colliding link would waste the checks of its free
+        // ones.
         let link = |&(a, b): &(Vertex, Vertex)| is_link(a, b);
         let edges: Vec<(Vertex, Vertex)> = path.windows(2).map(|w| (w[0], w[1])).collect();
         let links: Vec<(Vertex, Vertex)> = edges.iter().copied().filter(link).collect();
