@@ -11,9 +11,9 @@ use parry3d_f64::query;
 use parry3d_f64::shape::{Ball, Capsule, ConvexPolyhedron, Cuboid, Cylinder, SharedShape};
 use serde::{Deserialize, Serialize};
 
+use crate::contact::Contact;
 use crate::robot::Robot;
 use crate::space::ObjectPose;
-use crate::trajectory::Contact;
 use crate::{CoreError, Iso3, Point3};
 
 /// A collision shape as the project describes it. Cylinders and capsules stand along their z axis.
@@ -874,10 +874,10 @@ impl CollisionWorld {
         )
     }
 
-    /// The pairs a contact state allows to touch: the robot's tool links and the object it
-    /// pushes or holds.
+    /// The pairs a contact state allows to touch: the robot's tool links and the object in
+    /// contact.
     pub fn allowed_pairs(robot: &dyn Robot, contact: &Contact) -> Vec<(BodyId, BodyId)> {
-        match contact.object() {
+        match contact.object {
             Some(o) => robot
                 .tool_links()
                 .iter()

@@ -1,4 +1,5 @@
-//! The cost of a plan as RMR* optimises it (eq. 1 of papers/rmr-star.txt): the joint-space
+//! The cost of a plan as RMR* optimises it (eq. 1 of Schmitt et al., "Optimal, Sampling-Based
+//! Manipulation Planning", ICRA 2017): the joint-space
 //! length of every motion plus a fixed cost per change of contact; and its check against the
 //! cost a planner claims, which the validator's callers make.
 
@@ -43,9 +44,9 @@ pub fn check_cost(plan: &Trajectory, transition_cost: f64, claimed: f64) -> Resu
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::PrimitiveKind;
+    use crate::contact::{Contact, ContactKind, ContactKinds};
     use crate::space::{Config, ObjectPose};
-    use crate::trajectory::{Contact, Segment};
+    use crate::trajectory::Segment;
 
     fn at(q: f64) -> Config {
         Config {
@@ -56,16 +57,15 @@ mod tests {
 
     #[test]
     fn length_plus_a_cost_per_change_of_contact() {
-        let seg = |contact, a: f64, b: f64| {
-            Segment::line("s", PrimitiveKind::Transit, contact, at(a), at(b))
-        };
-        let hold = Contact::Hold { object: 0 };
+        let seg = |contact, a: f64, b: f64| Segment::line("s", contact, at(a), at(b));
+        let kinds = ContactKinds::new([ContactKind::hold()]).unwrap();
+        let hold = Contact::with(kinds.id("hold").unwrap(), 0);
         let plan = Trajectory {
             segments: vec![
-                seg(Contact::Free, 0.0, 1.0),
-                seg(Contact::Free, 1.0, 1.5),
+                seg(Contact::FREE, 0.0, 1.0),
+                seg(Contact::FREE, 1.0, 1.5),
                 seg(hold, 1.5, 3.5),
-                seg(Contact::Free, 3.5, 3.0),
+                seg(Contact::FREE, 3.5, 3.0),
             ],
         };
         // 1 + 0.5 + 2 + 0.5 of motion, two changes of contact.

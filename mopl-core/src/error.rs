@@ -56,3 +56,98 @@ pub enum CoreError {
     #[error("{0}")]
     Invalid(String),
 }
+
+/// A plugin parameter that cannot work, named by its path inside the plugin's parameters
+/// (`stand_off`, `grasp.approach`), so that a loader can point at it in the file.
+#[derive(Debug, Error, Clone, PartialEq)]
+#[error("{message}")]
+pub struct ParamError {
+    /// The parameter's path (fields joined by `.`, list items as `[i]`); `None` when no single
+    /// parameter is at fault.
+    pub param: Option<String>,
+    /// What is wrong, in words that make sense without the path.
+    pub message: String,
+}
+
+impl ParamError {
+    /// Parameter `param` is wrong: `message`.
+    pub fn new(param: impl Into<String>, message: impl Into<String>) -> Self {
+        ParamError {
+            param: Some(param.into()),
+            message: message.into(),
+        }
+    }
+
+    /// The parameters are wrong together: `message`.
+    pub fn general(message: impl Into<String>) -> Self {
+        ParamError {
+            param: None,
+            message: message.into(),
+        }
+    }
+
+    /// `param` must be a finite number > 0.
+    pub fn positive(param: &str, value: f64) -> Result<(), ParamError> {
+        if value.is_finite() && value > 0.0 {
+            Ok(())
+        } else {
+            Err(ParamError::new(
+                param,
+                format!("{param} must be a finite number > 0, got {value}"),
+            ))
+        }
+    }
+
+    /// `param` must be a finite number ≥ 0.
+    pub fn non_negative(param: &str, value: f64) -> Result<(), ParamError> {
+        if value.is_finite() && value >= 0.0 {
+            Ok(())
+        } else {
+            Err(ParamError::new(
+                param,
+                format!("{param} must be a finite number >= 0, got {value}"),
+            ))
+        }
+    }
+
+    /// The same error for parameters nested under `outer` (`grasp` + `approach` →
+    /// `grasp.approach`; a general error becomes one of `outer`).
+    pub fn within(self, outer: &str) -> Self {
+        ParamError {
+            param: Some(match self.param {
+                Some(p) if p.starts_with('[') => format!("{outer}{p}"),
+                Some(p) => format!("{outer}.{p}"),
+                None => outer.to_owned(),
+            }),
+            message: self.message,
+        }
+    }
+}
+
+/// Why a planner cannot take a problem.
+#[derive(Debug, Error, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum TaskError {
+    /// A part of the problem does not fit the planner: `path` names it as
+    /// [`CoreError::Part`] does (`objects[0].shape`, `primitives`, `supports`).
+    #[error("{message}")]
+    Part {
+        /// The part.
+        path: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// One of the planner's own parameters does not fit the problem.
+    #[error(transparent)]
+    Param(#[from] ParamError),
+}
+
+impl TaskError {
+    /// Part `path` of the problem does not fit: `message`.
+    pub fn part(path: impl Into<String>, message: impl Into<String>) -> Self {
+        TaskError::Part {
+            path: path.into(),
+            message: message.into(),
+        }
+    }
+}

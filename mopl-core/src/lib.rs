@@ -7,11 +7,12 @@
 //! planner by implementing a trait here and registering a factory in `mopl-scenarios`.
 
 pub mod collision;
-#[cfg(feature = "testing")]
 pub mod conformance;
+pub mod contact;
 pub mod cost;
 pub mod error;
 pub mod goal;
+pub mod grasp;
 pub mod metric;
 pub mod nn;
 pub mod planner;
@@ -28,19 +29,23 @@ pub mod trajectory;
 pub mod validate;
 
 pub use collision::{BodyId, CollisionWorld, Shape};
-pub use error::CoreError;
+pub use contact::{
+    Contact, ContactKind, ContactKindId, ContactKinds, Motion, ObjectRules, Side, Touch, When,
+};
+pub use error::{CoreError, ParamError, TaskError};
 pub use goal::{CoordGoal, Goal, ObjectGoal};
-pub use metric::{Direction, Metric, Query, ToolBox, VertexView};
-pub use nn::{LinearScan, NearestIndex};
-pub use planner::{PlanContext, Planner};
+pub use grasp::{Grasp, GraspFamily, GraspOffset};
+pub use metric::{Metric, MetricBounds, Order, Query, ToolBox, VertexView};
+pub use nn::{IndexBuilder, LinearScan, LinearScanBuilder, NearestIndex};
+pub use planner::{PlanContext, Planner, PlannerSpecs};
 pub use primitive::{Primitive, PrimitiveKind, PropagateCtx, Propagation};
 pub use problem::{Object, Problem, SamplingBox, Support};
 pub use robot::{IkGoal, InverseKinematics, JointLimit, Link, Orientation, Robot};
-pub use sampler::Sampler;
+pub use sampler::{Sampler, TreeRoot, TreeSampler};
 pub use space::{Config, ObjectPose, Sample, Space};
 pub use stats::{Outcome, OutcomeKind, PlanStats, Stopwatch};
 pub use termination::Termination;
-pub use trajectory::{Contact, Segment, Trajectory};
+pub use trajectory::{Segment, Trajectory};
 pub use validate::{
     Report, ValidationOptions, Violation, ViolationKind, validate, validate_motion,
 };

@@ -1,19 +1,21 @@
-//! The `Metric` trait: ρ between a tree vertex and a (possibly partial) sample, in the direction
-//! the tree grows, with an optional lower bound that nearest-neighbour indexes may prune with.
+//! The `Metric` trait: ρ between a graph vertex and a (possibly partial) sample, for a motion
+//! that starts at either of them, with optional lower bounds that nearest-neighbour indexes may
+//! prune with.
 
 use crate::Iso3;
 use crate::space::{Config, ObjectPose, Sample};
 
-/// Which way the motion runs between a vertex and a query.
+/// Which end of the measured motion the vertex is: a metric need not be symmetric (moving an
+/// object costs the travel to it, from wherever the motion starts).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Direction {
-    /// From the vertex to the query (the forward tree).
-    Forward,
-    /// From the query to the vertex (the backward tree).
-    Backward,
+pub enum Order {
+    /// The motion runs from the vertex to the query.
+    FromVertex,
+    /// The motion runs from the query to the vertex.
+    ToVertex,
 }
 
-/// A tree vertex as a metric sees it: its configuration and its cached tool pose.
+/// A graph vertex as a metric sees it: its configuration and its cached tool pose.
 #[derive(Debug, Clone, Copy)]
 pub struct VertexView<'a> {
     /// The configuration.
@@ -22,15 +24,16 @@ pub struct VertexView<'a> {
     pub tool: &'a Iso3,
 }
 
-/// A nearest-neighbour query: a sample, its tool pose when its robot is defined, a direction.
+/// A nearest-neighbour query: a sample, its tool pose when its robot is defined, the order of
+/// the motion.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Query {
     /// The sample; undefined subspaces take the vertex's value.
     pub sample: Sample,
     /// Tool pose of the sample's robot configuration, if defined.
     pub tool: Option<Iso3>,
-    /// Direction of motion.
-    pub direction: Direction,
+    /// Which end of the motion the vertex is.
+    pub order: Order,
 }
 
 /// An axis-aligned box holding the tool positions of a group of vertices.
@@ -72,21 +75,31 @@ impl ToolBox {
 pub trait Metric: Send + Sync {
     /// Registered name.
     fn name(&self) -> &str;
-    /// ρ(vertex, query) in the query's direction.
+    /// ρ between the vertex and the query, for a motion in the query's order.
     fn distance(&self, v: VertexView, q: &Query) -> f64;
+    /// Optional capability: lower bounds that exact indexes prune with. `None` (the default)
+    /// leaves indexes to measure every vertex.
+    fn bounds(&self) -> Option<&dyn MetricBounds> {
+        None
+    }
+    /// Called once the problem exists, before any distance is measured, for a metric whose
+    /// terms depend on it (say, on where the problem's primitives approach objects from). The
+    /// default does nothing.
+    fn prepare(&mut self, problem: &crate::Problem) {
+        let _ = problem;
+    }
+}
+
+/// Lower bounds of a [`Metric`]'s distance, for indexes that skip whole groups of vertices.
+pub trait MetricBounds: Send + Sync {
     /// A lower bound of `distance` over every vertex whose object poses are `objects` and whose
     /// tool position lies in `tools`, whatever its robot configuration. Indexes group vertices
     /// by object poses and skip groups whose bound exceeds the best distance found. 0 is always
     /// correct.
-    fn group_lower_bound(&self, objects: &[ObjectPose], tools: &ToolBox, q: &Query) -> f64 {
-        let _ = (objects, tools, q);
-        0.0
-    }
+    fn group_lower_bound(&self, objects: &[ObjectPose], tools: &ToolBox, q: &Query) -> f64;
 
     /// A factor β ≥ 0 such that, whenever the query's tool pose is defined,
     /// `distance(v, q) ≥ β · ‖tool(v) − tool(q)‖` (positions) for every vertex. Indexes over tool
-    /// positions prune with it. 0, the default, disables that pruning.
-    fn tool_lower_bound_factor(&self) -> f64 {
-        0.0
-    }
+    /// positions prune with it. 0 disables that pruning.
+    fn tool_lower_bound_factor(&self) -> f64;
 }

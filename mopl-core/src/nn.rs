@@ -25,6 +25,38 @@ pub trait NearestIndex: Send {
     }
 }
 
+/// Makes empty indexes of one kind: what a scenario chooses and a planner builds its trees'
+/// indexes with.
+pub trait IndexBuilder: Send + Sync {
+    /// Registered name.
+    fn name(&self) -> &str;
+    /// A new, empty index.
+    fn build(&self) -> Box<dyn NearestIndex>;
+}
+
+/// Builds [`LinearScan`]s.
+#[derive(Debug, Clone)]
+pub struct LinearScanBuilder {
+    name: String,
+}
+
+impl LinearScanBuilder {
+    /// The builder, registered as `name`.
+    pub fn new(name: impl Into<String>) -> Self {
+        LinearScanBuilder { name: name.into() }
+    }
+}
+
+impl IndexBuilder for LinearScanBuilder {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn build(&self) -> Box<dyn NearestIndex> {
+        Box::new(LinearScan::default())
+    }
+}
+
 /// The tie rule every index shares: is vertex `id` at distance `d` better than `best`? Equal
 /// distances go to the smaller id, so different indexes return identical answers.
 pub fn better(best: Option<(usize, f64)>, id: usize, d: f64) -> bool {

@@ -11,7 +11,8 @@ use crate::robot::IkGoal;
 use crate::space::{Config, ObjectPose};
 use crate::trajectory::Segment;
 
-/// Transit primitives leave every object where it is; transfer primitives move one.
+/// Transit primitives leave every object where it is (their segments are in contact kinds that
+/// move no object); transfer primitives move one.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum PrimitiveKind {
     /// Objects unchanged throughout.
@@ -20,13 +21,25 @@ pub enum PrimitiveKind {
     Transfer,
 }
 
+/// Where a primitive's tool goes to move an object: so far ahead of the object's centre along
+/// the object's horizontal motion (negative: behind, as a push stands; positive: ahead, as a
+/// pull does; 0: at the centre, as a grasp does). Metrics that charge the tool's travel to an
+/// object may measure it to this point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Approach {
+    /// Distance ahead of the centre along the motion (m).
+    pub ahead: f64,
+}
+
 /// What `propagate` returns: segments in empty space (no collision checks yet) from the start
 /// towards the target, and whether the target was reached.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Propagation {
     /// The motion, possibly empty or partial.
     pub segments: Vec<Segment>,
-    /// True when the last segment ends at the target.
+    /// True when the last segment ends exactly at the target (every coordinate equal, not
+    /// within a tolerance), so that a planner may join the motion to a vertex at the target.
+    /// A primitive that comes only near the target says false.
     pub reached: bool,
 }
 
@@ -83,6 +96,16 @@ pub trait Primitive: Send + Sync {
     fn name(&self) -> &str;
     /// Transit or transfer.
     fn kind(&self) -> PrimitiveKind;
+    /// The contact kinds its segments may be in besides `free` (and those of the primitives it
+    /// nests), by name; the problem must declare each. None by default.
+    fn contact_kinds(&self) -> Vec<&str> {
+        Vec::new()
+    }
+    /// Where the tool goes to move an object, for transfer primitives that say; `None` (the
+    /// default) says nothing.
+    fn approach(&self) -> Option<Approach> {
+        None
+    }
     /// True when every straight joint-space line with the objects left in place is a motion
     /// this primitive could have made, so post-processing may replace runs of its segments by
     /// shorter straight lines under its name. False (the default) keeps its segments as made.

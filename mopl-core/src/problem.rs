@@ -4,6 +4,7 @@
 use std::sync::Arc;
 
 use crate::collision::{CheckScope, CollisionWorld, Shape};
+use crate::contact::ContactKinds;
 use crate::goal::{CoordGoal, Goal};
 use crate::primitive::Primitive;
 use crate::robot::Robot;
@@ -74,6 +75,12 @@ pub struct Problem {
     pub sampling_box: Option<SamplingBox>,
     /// The primitives the robot may apply.
     pub primitives: Vec<Box<dyn Primitive>>,
+    /// The contact kinds segments may be in, and the rules the validator checks for each.
+    pub contact_kinds: ContactKinds,
+    /// The labels a plan's segments may carry: the primitives' names, and those of motions
+    /// made without a primitive object (a planner's own motions; in a problem built to check
+    /// plans alone, the primitives named by the scenario but not built).
+    pub labels: Vec<String>,
     /// Collision geometry of everything.
     pub world: CollisionWorld,
     /// x_0.
@@ -112,6 +119,12 @@ pub struct ProblemParts {
     pub sampling_box: Option<SamplingBox>,
     /// The primitives.
     pub primitives: Vec<Box<dyn Primitive>>,
+    /// The contact kinds; each primitive's ([`Primitive::contact_kinds`]) must be among them.
+    pub contact_kinds: ContactKinds,
+    /// Labels segments may carry besides the primitives' names: the planner's own motions'
+    /// (a planner that moves without primitives labels them with its name), and in a problem
+    /// built to check plans alone, the names of the primitives not built.
+    pub labels: Vec<String>,
     /// x_0.
     pub start: Config,
     /// X_G.
@@ -186,6 +199,13 @@ impl Problem {
             });
         }
         check_goals_reachable(&p, tolerance)?;
+        check_contact_kinds(&p)?;
+        let mut labels: Vec<String> = p.primitives.iter().map(|q| q.name().to_owned()).collect();
+        for l in &p.labels {
+            if !labels.contains(l) {
+                labels.push(l.clone());
+            }
+        }
         check_supports_usable(&p, &world)?;
         Ok(Problem {
             name: p.name,
@@ -194,6 +214,8 @@ impl Problem {
             supports: p.supports,
             sampling_box: p.sampling_box,
             primitives: p.primitives,
+            contact_kinds: p.contact_kinds,
+            labels,
             world,
             start: p.start,
             goal: p.goal,
@@ -215,6 +237,24 @@ impl Problem {
         self.supports
             .iter()
             .position(|s| s.holds(p, self.tolerance))
+    }
+
+    /// Whether `label` names one of the problem's primitives or the planner's own motions: the
+    /// labels a plan's segments may carry.
+    pub fn knows_label(&self, label: &str) -> bool {
+        self.labels.iter().any(|l| l == label)
+    }
+
+    /// The name of `contact`'s kind (`?` for a kind of another problem).
+    pub fn contact_name(&self, contact: &crate::contact::Contact) -> &str {
+        self.contact_kinds.name(contact.kind)
+    }
+
+    /// A contact of the kind named `kind` with `object`, when the problem knows the kind.
+    pub fn contact(&self, kind: &str, object: usize) -> Option<crate::contact::Contact> {
+        self.contact_kinds
+            .id(kind)
+            .map(|k| crate::contact::Contact::with(k, object))
     }
 
     /// The primitive registered under `name`.
@@ -255,6 +295,27 @@ fn check_goals_reachable(p: &ProblemParts, tolerance: f64) -> Result<(), CoreErr
                     }
                 ),
             });
+        }
+    }
+    Ok(())
+}
+
+/// Every contact kind a primitive makes must be one the problem knows, or its segments could
+/// not be validated.
+fn check_contact_kinds(p: &ProblemParts) -> Result<(), CoreError> {
+    for (i, prim) in p.primitives.iter().enumerate() {
+        for kind in prim.contact_kinds() {
+            if p.contact_kinds.id(kind).is_none() {
+                return Err(CoreError::Part {
+                    path: format!("primitives[{i}]"),
+                    message: format!(
+                        "primitive `{}` makes contacts of kind `{kind}`, which is not declared \
+                         (known kinds: {}); register the plugin that declares it",
+                        prim.name(),
+                        p.contact_kinds.names().join(", ")
+                    ),
+                });
+            }
         }
     }
     Ok(())

@@ -1,32 +1,27 @@
-//! `Outcome` and `PlanStats`: every row of Table I of the MOPL paper, and a stopwatch that adds
-//! elapsed time into one of them without double counting.
+//! `Outcome` and `PlanStats`: the figures every planner reports, named extras for those of one
+//! planner alone, and a stopwatch that adds elapsed time into a figure without double counting.
 
+use std::collections::BTreeMap;
 use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
+use crate::problem::Problem;
 use crate::trajectory::Trajectory;
 
-/// Figures of one planning run (Table I rows). Times in seconds.
+/// Figures of one planning run: what every planner reports, and the figures of one planner
+/// alone as named [`extras`](PlanStats::extras). Times in seconds.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct PlanStats {
     /// Wall time from the planner's start to the returned, post-processed plan.
     pub total_s: f64,
-    /// a) drawing samples.
-    pub sampling_s: f64,
-    /// b) nearest-neighbour search.
-    pub nn_s: f64,
-    /// c) extending the active tree (ESP propagate + collision checks).
-    pub propagate_s: f64,
-    /// d) extending the other tree towards the new vertex (connect).
-    pub connect_s: f64,
-    /// Inverse kinematics; happens inside propagate and sampling, so not part of the split.
+    /// Inverse kinematics, wherever it happened (so part of the other times too).
     pub ik_s: f64,
-    /// Iterations of the main loop.
+    /// Iterations of the planner's main loop.
     pub iterations: u64,
-    /// Vertices of both trees.
+    /// Vertices of the planner's graphs (trees, roadmaps).
     pub vertices: u64,
-    /// Edges of both trees.
+    /// Edges of those graphs.
     pub edges: u64,
     /// Collision queries (one per configuration checked).
     pub collision_checks: u64,
@@ -36,25 +31,21 @@ pub struct PlanStats {
     pub path_vertices: u64,
     /// Cartesian length of the tool's path (m).
     pub path_length_m: f64,
-    /// Transit segments in the path.
-    pub transits: u64,
-    /// Push segments in the path.
-    pub pushes: u64,
-    /// Transfer (held-object) segments in the path.
-    pub transfers: u64,
-    /// Times the planner started afresh (planners that restart; vertices and edges count all
-    /// attempts).
+    /// Applications of each contact kind in the path, by name
+    /// ([`Trajectory::contact_counts`]).
     #[serde(default)]
-    pub restarts: u64,
-    /// Roadmap planners: building the roadmap (RMR*'s offline phase).
+    pub contacts: BTreeMap<String, u64>,
+    /// Segments of each primitive (or planner) label in the path.
     #[serde(default)]
-    pub roadmap_s: f64,
-    /// Roadmap planners: the query (docking, search, lazy checks, simplification).
-    #[serde(default)]
-    pub query_s: f64,
+    pub primitives: BTreeMap<String, u64>,
     /// Planners that optimise: the returned path's cost, which the validator recomputes.
     #[serde(default)]
     pub cost: Option<f64>,
+    /// Figures only some planner reports, by name (MOPL's time split, RMR*'s phases), which
+    /// benchmarks and reports carry as they do the fields above. A name must not be one of
+    /// those fields'.
+    #[serde(default)]
+    pub extras: BTreeMap<String, f64>,
 }
 
 /// How a run ended.
@@ -85,14 +76,29 @@ pub struct Outcome {
 }
 
 impl PlanStats {
-    /// Fills the rows that describe a returned plan: its vertices, the tool's path length
-    /// (sampled at `resolution`) and the number of transit, push and transfer segments.
-    pub fn record_path(&mut self, t: &Trajectory, robot: &dyn crate::Robot, resolution: f64) {
+    /// Fills the figures that describe a returned plan: its vertices, the tool's path length
+    /// (sampled at the problem's resolution) and the applications of each contact kind and
+    /// primitive.
+    pub fn record_path(&mut self, t: &Trajectory, problem: &Problem) {
         self.path_vertices = t.vertex_count() as u64;
-        self.path_length_m = t.tool_length(robot, resolution);
-        let (transits, pushes, transfers) = t.primitive_counts();
-        (self.transits, self.pushes, self.transfers) =
-            (transits as u64, pushes as u64, transfers as u64);
+        self.path_length_m = t.tool_length(&*problem.robot, problem.resolution);
+        self.contacts = t.contact_counts(&problem.contact_kinds);
+        self.primitives = t.primitive_counts();
+    }
+
+    /// Adds `value` to the extra figure `name`.
+    pub fn add_extra(&mut self, name: &str, value: f64) {
+        *self.extras.entry(name.to_owned()).or_insert(0.0) += value;
+    }
+
+    /// The extra figure `name`, 0 when the planner did not report it.
+    pub fn extra(&self, name: &str) -> f64 {
+        self.extras.get(name).copied().unwrap_or(0.0)
+    }
+
+    /// Applications of contact kind `name` in the path.
+    pub fn contact_count(&self, name: &str) -> u64 {
+        self.contacts.get(name).copied().unwrap_or(0)
     }
 }
 

@@ -1,46 +1,18 @@
 //! Labelled trajectories: segments made by one primitive in one contact state, piecewise linear
 //! between their waypoints, so any path can be replayed, validated and drawn.
 
-use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 
-use crate::primitive::PrimitiveKind;
+use crate::contact::{Contact, ContactKinds};
 use crate::robot::Robot;
 use crate::space::Config;
 
-/// The contact state during a segment.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub enum Contact {
-    /// The robot touches nothing; objects stay where they are.
-    Free,
-    /// The robot's tool pushes `object` along a straight line on its support.
-    Push {
-        /// The pushed object.
-        object: usize,
-    },
-    /// `object` is rigidly attached to the tool.
-    Hold {
-        /// The held object.
-        object: usize,
-    },
-}
-
-impl Contact {
-    /// The object in contact, if any.
-    pub fn object(&self) -> Option<usize> {
-        match *self {
-            Contact::Free => None,
-            Contact::Push { object } | Contact::Hold { object } => Some(object),
-        }
-    }
-}
-
 /// A motion made by one primitive: linear interpolation between consecutive waypoints.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Segment {
-    /// Name of the primitive that made it (as registered).
+    /// Name of the primitive that made it (as registered), or of the planner for motions a
+    /// planner makes without primitives.
     pub primitive: String,
-    /// Transit or transfer.
-    pub kind: PrimitiveKind,
     /// The contact state throughout the segment.
     pub contact: Contact,
     /// At least two configurations.
@@ -49,16 +21,9 @@ pub struct Segment {
 
 impl Segment {
     /// A straight segment from `a` to `b`.
-    pub fn line(
-        primitive: &str,
-        kind: PrimitiveKind,
-        contact: Contact,
-        a: Config,
-        b: Config,
-    ) -> Segment {
+    pub fn line(primitive: &str, contact: Contact, a: Config, b: Config) -> Segment {
         Segment {
             primitive: primitive.to_owned(),
-            kind,
             contact,
             waypoints: vec![a, b],
         }
@@ -81,7 +46,7 @@ impl Segment {
 }
 
 /// A sequence of segments; each starts where the previous ended.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct Trajectory {
     /// The segments, in order.
     pub segments: Vec<Segment>,
@@ -135,29 +100,43 @@ impl Trajectory {
         len
     }
 
-    /// How many times each kind of motion is applied: (transits, pushes, transfers). A transit
-    /// is a run of free segments; a push one pushing segment; a transfer a run of segments
-    /// holding the same object (grasp, lift, carry, lower: one pick-and-place).
-    pub fn primitive_counts(&self) -> (usize, usize, usize) {
-        let mut c = (0, 0, 0);
+    /// How many times each contact kind is applied, by name: a run of consecutive segments in
+    /// the same contact counts once (a pick, its carry and its place: one `hold`; a transit of
+    /// several pieces: one `free`), except for kinds whose every segment is an application of
+    /// its own ([`ContactKind::continues_across_segments`](crate::ContactKind), a straight
+    /// slide). Kinds not applied are absent.
+    pub fn contact_counts(&self, kinds: &ContactKinds) -> BTreeMap<String, u64> {
+        let mut counts = BTreeMap::new();
         let mut previous: Option<Contact> = None;
         for s in &self.segments {
-            match s.contact {
-                Contact::Free if previous == Some(Contact::Free) => {}
-                Contact::Free => c.0 += 1,
-                Contact::Push { .. } => c.1 += 1,
-                Contact::Hold { .. } if previous == Some(s.contact) => {}
-                Contact::Hold { .. } => c.2 += 1,
+            let continues = previous == Some(s.contact)
+                && kinds
+                    .get(s.contact.kind)
+                    .is_some_and(|k| k.continues_across_segments());
+            if !continues {
+                *counts
+                    .entry(kinds.name(s.contact.kind).to_owned())
+                    .or_insert(0) += 1;
             }
             previous = Some(s.contact);
         }
-        c
+        counts
+    }
+
+    /// Segments per primitive (or planner) label.
+    pub fn primitive_counts(&self) -> BTreeMap<String, u64> {
+        let mut counts = BTreeMap::new();
+        for s in &self.segments {
+            *counts.entry(s.primitive.clone()).or_insert(0) += 1;
+        }
+        counts
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::contact::ContactKind;
     use crate::space::ObjectPose;
 
     #[test]
@@ -166,24 +145,21 @@ mod tests {
             robot: vec![0.0],
             objects: vec![ObjectPose::new(0.0, 0.0, 0.0, 0.0)],
         };
-        let seg = |contact: Contact| {
-            let kind = match contact {
-                Contact::Free => PrimitiveKind::Transit,
-                _ => PrimitiveKind::Transfer,
-            };
-            Segment::line("p", kind, contact, c.clone(), c.clone())
-        };
-        let (free, push, hold) = (
-            Contact::Free,
-            Contact::Push { object: 0 },
-            Contact::Hold { object: 0 },
-        );
+        let kinds = ContactKinds::new([ContactKind::push(), ContactKind::hold()]).unwrap();
+        let seg = |contact: Contact| Segment::line("p", contact, c.clone(), c.clone());
+        let free = Contact::FREE;
+        let push = Contact::with(kinds.id("push").unwrap(), 0);
+        let hold = Contact::with(kinds.id("hold").unwrap(), 0);
         let t = Trajectory {
             segments: [free, free, hold, hold, free, push, push, free]
                 .into_iter()
                 .map(seg)
                 .collect(),
         };
-        assert_eq!(t.primitive_counts(), (3, 2, 1));
+        let counts = t.contact_counts(&kinds);
+        let expected: BTreeMap<String, u64> =
+            [("free".into(), 3), ("push".into(), 2), ("hold".into(), 1)].into();
+        assert_eq!(counts, expected);
+        assert_eq!(t.primitive_counts()["p"], 8);
     }
 }

@@ -8,7 +8,7 @@
 use std::sync::LazyLock;
 
 use divan::{Bencher, black_box};
-use mopl_core::metric::Direction;
+use mopl_core::metric::Order;
 use mopl_core::robot::Orientation;
 use mopl_core::{
     CollisionWorld, Config, IkGoal, Iso3, LinearScan, NearestIndex, ObjectPose, Point3, Query, Rng,
@@ -310,7 +310,7 @@ mod nn {
                     objects,
                 },
                 tool,
-                direction: Direction::Forward,
+                order: Order::FromVertex,
             }
         };
         let robot_queries = (0..QUERIES).map(|_| query(false, &mut rng)).collect();

@@ -3,7 +3,7 @@
 //! from the tree vertex forwards (forward tree) or backwards in time (backward tree).
 
 use mopl_core::collision::{BodyId, CheckScope, CollisionWorld};
-use mopl_core::metric::Direction;
+use mopl_core::sampler::TreeRoot;
 use mopl_core::{Config, Contact, Iso3, Problem, Segment};
 
 use crate::tree::{Edge, Tree};
@@ -49,7 +49,7 @@ impl<'a> Checker<'a> {
     pub fn scope(&self, contact: &Contact) -> Scope {
         Scope {
             allowed: CollisionWorld::allowed_pairs(&*self.problem.robot, contact),
-            moving: contact.object().into_iter().collect(),
+            moving: contact.object.into_iter().collect(),
             only_object: None,
         }
     }
@@ -321,12 +321,12 @@ impl<'a> Extender<'a> {
     pub fn extend(&mut self, tree: &mut Tree, at: usize, segments: &[Segment]) -> Extension {
         // Each piece as (segment, where checking starts, where it ends).
         let pieces: Vec<(usize, &Config, &Config)> = match tree.direction {
-            Direction::Forward => segments
+            TreeRoot::Start => segments
                 .iter()
                 .enumerate()
                 .flat_map(|(i, s)| s.waypoints.windows(2).map(move |w| (i, &w[0], &w[1])))
                 .collect(),
-            Direction::Backward => segments
+            TreeRoot::Goal => segments
                 .iter()
                 .enumerate()
                 .rev()
@@ -415,12 +415,11 @@ impl<'a> Extender<'a> {
         waypoints.push(tree.configs[parent].clone());
         waypoints.extend_from_slice(trail);
         waypoints.push(c.clone());
-        if tree.direction == Direction::Backward {
+        if tree.direction == TreeRoot::Goal {
             waypoints.reverse();
         }
         let piece = Segment {
             primitive: seg.primitive.clone(),
-            kind: seg.kind,
             contact: seg.contact,
             waypoints,
         };

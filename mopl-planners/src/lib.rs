@@ -1,6 +1,9 @@
-//! Planners for mopl: `Mopl`, the bidirectional multi-modal RRT of Algorithm 1 (papers/mopl.txt),
-//! its summed metric and sampler, nearest-neighbour indexes and path shortcutting; `RmrStar`, the
-//! asymptotically optimal manipulation roadmap of papers/rmr-star.txt.
+//! Planners for mopl: `Mopl`, the bidirectional multi-modal RRT of Algorithm 1 of Jentzsch,
+//! Gaschler, Khatib and Knoll, "MOPL: A Multi-Modal Path Planner for Generic Manipulation
+//! Tasks" (IROS 2015), with its summed metric and sampler, nearest-neighbour indexes and path
+//! shortcutting; `RmrStar`, the asymptotically optimal manipulation roadmap of Schmitt et al.,
+//! "Optimal, Sampling-Based Manipulation Planning" (ICRA 2017), and `Ptr`, Hauser's
+//! Probabilistic Tree of Roadmaps, its baseline.
 //!
 //! The key decision: the planner knows no primitive, robot or scenario format; it chains the
 //! problem's primitives through the empty-space planner and checks what they return against the
@@ -16,8 +19,9 @@ pub mod sampler;
 pub mod shortcut;
 pub mod tree;
 
-pub use metric::{SummedMetric, SummedMetricParams};
-pub use mopl::{Mopl, MoplParams, NnKind};
+pub use metric::{ApproachParams, SummedMetric, SummedMetricParams};
+pub use mopl::{Mopl, MoplParams};
+pub use nn::{BucketIndex, BucketIndexBuilder};
 pub use rmr::{Ptr, PtrParams, RmrStar, RmrStarParams};
 
 pub use sampler::{MoplSampler, MoplSamplerParams};

@@ -2,9 +2,26 @@
 //! its displacement and the tool's travel to it (nearest first), then the tool's travel to the
 //! target robot configuration.
 
-use mopl_core::metric::{Direction, Metric, Query, ToolBox, VertexView};
-use mopl_core::{Iso3, ObjectPose, Vec3};
+use mopl_core::metric::{Metric, MetricBounds, Order, Query, ToolBox, VertexView};
+use mopl_core::{Iso3, ObjectPose, ParamError, PrimitiveKind, Problem, Vec3};
 use serde::Deserialize;
+
+/// Where the tool travels to before moving an object, as [`SummedMetricParams::approach`]
+/// says it.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Deserialize)]
+pub enum ApproachParams {
+    /// To the object's centre (a grasp).
+    #[default]
+    Centre,
+    /// So far behind the object's centre along its motion (m): a push's stand-off.
+    Behind(f64),
+    /// So far ahead of it (m): a pull's.
+    Ahead(f64),
+    /// To the nearest of the points the problem's transfer primitives approach from
+    /// ([`Primitive::approach`](mopl_core::Primitive::approach); the centre for those that do
+    /// not say).
+    FromPrimitives,
+}
 
 /// Weights of [`SummedMetric`]; defaults are the original MOBILE BLOCKED settings.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -24,9 +41,9 @@ pub struct SummedMetricParams {
     pub move_to_object_factor: f64,
     /// Two object poses closer than this count as the same (m, rad).
     pub same_pose_tolerance: f64,
-    /// How far behind an object (against its direction of motion) the tool travels to before
-    /// moving it: a pushing primitive's stand-off. 0 measures travel to the object's centre.
-    pub approach_distance: f64,
+    /// Where the tool travels to before moving an object: its centre by default, behind it for
+    /// pushing, ahead of it for pulling, or wherever the problem's primitives say.
+    pub approach: ApproachParams,
 }
 
 impl Default for SummedMetricParams {
@@ -39,7 +56,7 @@ impl Default for SummedMetricParams {
             move_to_object_penalty: 0.1,
             move_to_object_factor: 1.0,
             same_pose_tolerance: 1e-6,
-            approach_distance: 0.0,
+            approach: ApproachParams::Centre,
         }
     }
 }
@@ -49,11 +66,13 @@ impl Default for SummedMetricParams {
 pub struct SummedMetric {
     name: String,
     p: SummedMetricParams,
+    /// The approach points, as distances ahead of an object's centre along its motion.
+    approaches: Vec<f64>,
 }
 
 impl SummedMetric {
     /// Checks the weights (finite, ≥ 0) and builds the metric, registered as `name`.
-    pub fn new(name: impl Into<String>, p: SummedMetricParams) -> Result<Self, String> {
+    pub fn new(name: impl Into<String>, p: SummedMetricParams) -> Result<Self, ParamError> {
         let w = [
             ("joint_weight", p.joint_weight),
             ("position_weight", p.position_weight),
@@ -62,16 +81,25 @@ impl SummedMetric {
             ("move_to_object_penalty", p.move_to_object_penalty),
             ("move_to_object_factor", p.move_to_object_factor),
             ("same_pose_tolerance", p.same_pose_tolerance),
-            ("approach_distance", p.approach_distance),
         ];
         for (n, v) in w {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(format!("{n} must be a finite number >= 0, got {v}"));
-            }
+            ParamError::non_negative(n, v)?;
         }
+        let approaches = match p.approach {
+            ApproachParams::Centre | ApproachParams::FromPrimitives => vec![0.0],
+            ApproachParams::Behind(d) => {
+                ParamError::non_negative("approach", d)?;
+                vec![-d]
+            }
+            ApproachParams::Ahead(d) => {
+                ParamError::non_negative("approach", d)?;
+                vec![d]
+            }
+        };
         Ok(SummedMetric {
             name: name.into(),
             p,
+            approaches,
         })
     }
 
@@ -100,36 +128,50 @@ impl SummedMetric {
         d
     }
 
-    /// Moved objects as (from, to) pose pairs, in the direction of motion.
+    /// Moved objects as (from, to) pose pairs, in the order of motion.
     fn moves<'a>(
         &self,
         vertex: &'a [ObjectPose],
         sample: &'a [Option<ObjectPose>],
-        dir: Direction,
+        order: Order,
     ) -> impl Iterator<Item = (ObjectPose, ObjectPose)> + 'a {
         let tol = self.p.same_pose_tolerance;
         vertex.iter().zip(sample).filter_map(move |(v, s)| match s {
-            Some(s) if !v.approx_eq(s, tol) => Some(match dir {
-                Direction::Forward => (*v, *s),
-                Direction::Backward => (*s, *v),
+            Some(s) if !v.approx_eq(s, tol) => Some(match order {
+                Order::FromVertex => (*v, *s),
+                Order::ToVertex => (*s, *v),
             }),
             _ => None,
         })
     }
+
+    /// Of the approaches to moving an object from `a` to `b`, the one whose start is nearest
+    /// to `c`: its squared distance from `c`, its start and its end.
+    fn nearest_approach(&self, a: &ObjectPose, b: &ObjectPose, c: &Vec3) -> (f64, Vec3, Vec3) {
+        let mut best = (f64::INFINITY, Vec3::zeros(), Vec3::zeros());
+        for &ahead in &self.approaches {
+            let (from, to) = approach_points(a, b, ahead);
+            let d = (from - c).norm_squared();
+            if d < best.0 {
+                best = (d, from, to);
+            }
+        }
+        best
+    }
 }
 
 /// Where the tool is while moving an object from `a` to `b`: at the start and at the end, the
-/// approach distance behind the object's centre along the motion (the horizontal direction;
-/// a vertical or zero motion leaves the centre).
-fn approach_points(a: &ObjectPose, b: &ObjectPose, behind: f64) -> (Vec3, Vec3) {
+/// approach distance `ahead` of the object's centre along the motion (the horizontal direction;
+/// a vertical or zero motion leaves the centre; negative is behind).
+fn approach_points(a: &ObjectPose, b: &ObjectPose, ahead: f64) -> (Vec3, Vec3) {
     let (pa, pb) = (a.position().coords, b.position().coords);
     let d = Vec3::new(pb.x - pa.x, pb.y - pa.y, 0.0);
     let n = d.norm();
-    if behind == 0.0 || n == 0.0 {
+    if ahead == 0.0 || n == 0.0 {
         return (pa, pb);
     }
-    let off = d * (behind / n);
-    (pa - off, pb - off)
+    let off = d * (ahead / n);
+    (pa + off, pb + off)
 }
 
 /// Objects the tour orders exactly; scenes have a handful.
@@ -174,19 +216,18 @@ impl Metric for SummedMetric {
                 v.config.objects[i as usize],
                 s.objects[i as usize].unwrap_or(v.config.objects[i as usize]),
             );
-            match q.direction {
-                Direction::Forward => (vo, so),
-                Direction::Backward => (so, vo),
+            match q.order {
+                Order::FromVertex => (vo, so),
+                Order::ToVertex => (so, vo),
             }
         };
-        let (start_tool, end_tool) = match q.direction {
-            Direction::Forward => (Some(v.tool), q.tool.as_ref()),
-            Direction::Backward => (q.tool.as_ref(), Some(v.tool)),
+        let (start_tool, end_tool) = match q.order {
+            Order::FromVertex => (Some(v.tool), q.tool.as_ref()),
+            Order::ToVertex => (q.tool.as_ref(), Some(v.tool)),
         };
         // The ESP's tour: from the tool to the approach point of the nearest object still to
         // move, move it to its target, continue from there; finally travel to the target robot
         // pose.
-        let behind = self.p.approach_distance;
         let mut cost = rest;
         let mut cur: Option<Vec3> = start_tool.map(|t| t.translation.vector);
         let todo = &mut moved[..n];
@@ -196,7 +237,7 @@ impl Metric for SummedMetric {
                 let mut best = f64::INFINITY;
                 for (m, &i) in todo.iter().enumerate().skip(k) {
                     let (a, b) = pair(i);
-                    let d = (approach_points(&a, &b, behind).0 - c).norm_squared();
+                    let d = self.nearest_approach(&a, &b, &c).0;
                     if d < best {
                         best = d;
                         pick = m;
@@ -205,8 +246,13 @@ impl Metric for SummedMetric {
                 todo.swap(k, pick);
             }
             let (a, b) = pair(todo[k]);
-            let (from, to) = approach_points(&a, &b, behind);
-            let travel = cur.map_or(0.0, |c| (from - c).norm());
+            let (travel, to) = match cur {
+                Some(c) => {
+                    let (_, from, to) = self.nearest_approach(&a, &b, &c);
+                    ((from - c).norm(), to)
+                }
+                None => (0.0, approach_points(&a, &b, self.approaches[0]).1),
+            };
             cost += self.p.move_to_object_penalty
                 + self.p.move_to_object_factor * travel
                 + self.p.moving_object_penalty
@@ -219,6 +265,29 @@ impl Metric for SummedMetric {
         cost
     }
 
+    fn bounds(&self) -> Option<&dyn MetricBounds> {
+        Some(self)
+    }
+
+    /// With `approach: FromPrimitives`, the approach points of the problem's transfer
+    /// primitives.
+    fn prepare(&mut self, problem: &Problem) {
+        if self.p.approach == ApproachParams::FromPrimitives {
+            let mut approaches: Vec<f64> = problem
+                .primitives
+                .iter()
+                .filter(|p| p.kind() == PrimitiveKind::Transfer)
+                .map(|p| p.approach().map_or(0.0, |a| a.ahead))
+                .collect();
+            approaches.dedup();
+            if !approaches.is_empty() {
+                self.approaches = approaches;
+            }
+        }
+    }
+}
+
+impl MetricBounds for SummedMetric {
     /// With no object to move, the robot term is at least `position_weight · ‖Δp‖`; with
     /// objects to move, the tour from one tool pose to the other is a chain of legs weighted 1
     /// (pushes) or `move_to_object_factor` (travel), so by the triangle inequality it is at
@@ -237,14 +306,16 @@ impl Metric for SummedMetric {
     fn group_lower_bound(&self, objects: &[ObjectPose], tools: &ToolBox, q: &Query) -> f64 {
         let mut sum = 0.0;
         let mut leg = f64::INFINITY;
-        for (a, b) in self.moves(objects, &q.sample.objects, q.direction) {
+        for (a, b) in self.moves(objects, &q.sample.objects, q.order) {
             sum += self.p.moving_object_penalty + self.p.move_to_object_penalty + a.distance(&b);
-            let (from, to) = approach_points(&a, &b, self.p.approach_distance);
-            let near = match q.direction {
-                Direction::Forward => from,
-                Direction::Backward => to,
-            };
-            leg = leg.min(tools.distance_to(&near));
+            for &ahead in &self.approaches {
+                let (from, to) = approach_points(&a, &b, ahead);
+                let near = match q.order {
+                    Order::FromVertex => from,
+                    Order::ToVertex => to,
+                };
+                leg = leg.min(tools.distance_to(&near));
+            }
         }
         if leg.is_finite() {
             sum + self.p.move_to_object_factor * leg
@@ -272,7 +343,7 @@ mod tests {
                 joint_weight: 1.0,
                 position_weight: 0.5,
                 orientation_weight: 0.0,
-                approach_distance: 0.3,
+                approach: ApproachParams::Behind(0.3),
                 ..Default::default()
             },
         )
@@ -297,15 +368,15 @@ mod tests {
             })
     }
 
-    fn query(c: &Config, direction: Direction) -> Query {
+    fn query(c: &Config, order: Order) -> Query {
         Query {
             sample: Sample::full(c),
             tool: Some(tool(&c.robot)),
-            direction,
+            order,
         }
     }
 
-    fn d(m: &SummedMetric, a: &Config, b: &Config, dir: Direction) -> f64 {
+    fn d(m: &SummedMetric, a: &Config, b: &Config, dir: Order) -> f64 {
         let t = tool(&a.robot);
         m.distance(
             VertexView {
@@ -320,18 +391,18 @@ mod tests {
         #[test]
         fn non_negative_and_zero_on_identity(a in config(), b in config()) {
             let m = metric();
-            prop_assert!(d(&m, &a, &b, Direction::Forward) >= 0.0);
-            prop_assert!(d(&m, &a, &b, Direction::Backward) >= 0.0);
-            prop_assert_eq!(d(&m, &a, &a, Direction::Forward), 0.0);
-            prop_assert_eq!(d(&m, &a, &a, Direction::Backward), 0.0);
+            prop_assert!(d(&m, &a, &b, Order::FromVertex) >= 0.0);
+            prop_assert!(d(&m, &a, &b, Order::ToVertex) >= 0.0);
+            prop_assert_eq!(d(&m, &a, &a, Order::FromVertex), 0.0);
+            prop_assert_eq!(d(&m, &a, &a, Order::ToVertex), 0.0);
         }
 
         #[test]
         fn symmetric_when_no_object_moves(a in config(), q in prop::collection::vec(-2.5..2.5_f64, 2)) {
             let m = metric();
             let b = Config { robot: q, objects: a.objects.clone() };
-            let ab = d(&m, &a, &b, Direction::Forward);
-            let ba = d(&m, &b, &a, Direction::Forward);
+            let ab = d(&m, &a, &b, Order::FromVertex);
+            let ba = d(&m, &b, &a, Order::FromVertex);
             prop_assert!((ab - ba).abs() < 1e-12);
         }
 
@@ -339,8 +410,8 @@ mod tests {
         fn directions_mirror_each_other(a in config(), b in config()) {
             // ρ(a → b) seen from a forward tree equals ρ(a → b) seen from b in a backward tree.
             let m = metric();
-            let fwd = d(&m, &a, &b, Direction::Forward);
-            let bwd = d(&m, &b, &a, Direction::Backward);
+            let fwd = d(&m, &a, &b, Order::FromVertex);
+            let bwd = d(&m, &b, &a, Order::ToVertex);
             prop_assert!((fwd - bwd).abs() < 1e-9, "{fwd} vs {bwd}");
         }
 
@@ -350,7 +421,7 @@ mod tests {
             let beta = m.tool_lower_bound_factor();
             prop_assert!(beta > 0.0);
             let tool_gap = (tool(&a.robot).translation.vector - tool(&b.robot).translation.vector).norm();
-            for dir in [Direction::Forward, Direction::Backward] {
+            for dir in [Order::FromVertex, Order::ToVertex] {
                 let dist = d(&m, &a, &b, dir);
                 let t = tool(&a.robot).translation.vector;
                 let lb = m.group_lower_bound(&a.objects, &ToolBox::point([t.x, t.y, t.z]), &query(&b, dir));
@@ -382,7 +453,7 @@ mod tests {
         let q = Query {
             sample: Sample::full(&a),
             tool: Some(t),
-            direction: Direction::Forward,
+            order: Order::FromVertex,
         };
         let v = VertexView {
             config: &a,
@@ -401,7 +472,7 @@ mod tests {
         let q = Query {
             sample: Sample::undefined(1),
             tool: None,
-            direction: Direction::Forward,
+            order: Order::FromVertex,
         };
         let t = tool(&a.robot);
         assert_eq!(
@@ -428,7 +499,7 @@ mod tests {
         let q = Query {
             sample: s,
             tool: None,
-            direction: Direction::Forward,
+            order: Order::FromVertex,
         };
         let t = tool(&a.robot);
         let p = m.params();

@@ -2,11 +2,13 @@
 //! PROJ SAMP candidates for the backward tree), EXTEND through the empty-space planner, extend
 //! the other tree towards the new vertex, swap trees every iteration (unbalanced).
 
-use mopl_core::metric::{Direction, Metric, Query, VertexView};
+use mopl_core::metric::{Metric, Query, VertexView};
+use mopl_core::sampler::{TreeRoot, sample_for};
 use mopl_core::stats::{OutcomeKind, Stopwatch};
 use mopl_core::{
-    Config, Contact, LinearScan, NearestIndex, Outcome, PlanContext, PlanStats, Planner,
-    PrimitiveKind, Problem, PropagateCtx, Rng, Sample, Sampler, Segment, Trajectory,
+    Config, Contact, NearestIndex, Outcome, ParamError, PlanContext, PlanStats, Planner,
+    PlannerSpecs, PrimitiveKind, Problem, PropagateCtx, Rng, Sample, Sampler, Segment, TaskError,
+    Trajectory,
 };
 use rand::SeedableRng;
 use serde::Deserialize;
@@ -16,16 +18,6 @@ use crate::extend::Extender;
 use crate::nn::BucketIndex;
 use crate::shortcut::shortcut_transits;
 use crate::tree::{Edge, Tree};
-
-/// Which nearest-neighbour index the trees use.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
-pub enum NnKind {
-    /// The linear-scan reference.
-    Linear,
-    /// Vertices grouped by object poses, groups pruned by the metric's lower bound.
-    #[default]
-    Bucketed,
-}
 
 /// Parameters of [`Mopl`].
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -37,8 +29,6 @@ pub struct MoplParams {
     pub max_chain: usize,
     /// Random shortcut attempts per run of transit segments in post-processing.
     pub shortcut_attempts: usize,
-    /// Nearest-neighbour index.
-    pub nn: NnKind,
     /// Whether PROJ SAMP may add backward roots whose subspaces, undefined in both the sample
     /// and the goal, are drawn at random (as the paper describes). Such roots fix free objects
     /// at random poses that the forward tree can rarely match; without them the backward tree
@@ -66,7 +56,6 @@ impl Default for MoplParams {
             extend_step: 0.35,
             max_chain: 12,
             shortcut_attempts: 100,
-            nn: NnKind::Bucketed,
             random_goal_roots: true,
             restart_after: None,
             connect_forward: false,
@@ -83,31 +72,46 @@ pub struct Mopl {
 
 impl Mopl {
     /// Checks the parameters and builds the planner, registered as `name`.
-    pub fn new(name: impl Into<String>, p: MoplParams) -> Result<Self, String> {
-        if !(p.extend_step.is_finite() && p.extend_step > 0.0) {
-            return Err(format!(
-                "extend_step must be a finite number > 0, got {}",
-                p.extend_step
+    pub fn new(name: impl Into<String>, p: MoplParams) -> Result<Self, ParamError> {
+        ParamError::positive("extend_step", p.extend_step)?;
+        if p.restart_after == Some(0) {
+            return Err(ParamError::new(
+                "restart_after",
+                "restart_after must be at least 1 iteration",
             ));
         }
-        if p.restart_after == Some(0) {
-            return Err("restart_after must be at least 1 iteration".into());
-        }
         if p.max_chain == 0 {
-            return Err("max_chain must be at least 1".into());
+            return Err(ParamError::new("max_chain", "max_chain must be at least 1"));
         }
         Ok(Mopl {
             name: name.into(),
             p,
         })
     }
+}
 
-    fn index(&self) -> Box<dyn NearestIndex> {
-        match self.p.nn {
-            NnKind::Linear => Box::new(LinearScan::default()),
-            NnKind::Bucketed => Box::new(BucketIndex::new()),
-        }
-    }
+/// The names of MOPL's figures in [`PlanStats::extras`]: the time split of Table I of the MOPL
+/// paper (sampling, nearest neighbour, propagate, connect) and the restarts.
+pub mod figures {
+    /// Drawing samples (s).
+    pub const SAMPLING_S: &str = "sampling_s";
+    /// Nearest-neighbour search (s).
+    pub const NN_S: &str = "nn_s";
+    /// Extending the active tree: the empty-space planner and collision checks (s).
+    pub const PROPAGATE_S: &str = "propagate_s";
+    /// Extending the other tree towards the new vertex (s).
+    pub const CONNECT_S: &str = "connect_s";
+    /// Times the search started afresh (vertices and edges count all attempts).
+    pub const RESTARTS: &str = "restarts";
+}
+
+/// Where one run's time went, for the extras.
+#[derive(Debug, Default)]
+struct Times {
+    sampling_s: f64,
+    nn_s: f64,
+    propagate_s: f64,
+    connect_s: f64,
 }
 
 /// Draws of PROJ SAMP's random subspaces before an iteration is given up.
@@ -122,6 +126,8 @@ struct Search<'a> {
     rng: Rng,
     ext: Extender<'a>,
     stats: PlanStats,
+    times: Times,
+    restarts: u64,
 }
 
 /// Which timer an extension is charged to.
@@ -132,7 +138,7 @@ enum Phase {
 }
 
 impl<'a> Search<'a> {
-    fn query(&self, sample: Sample, direction: Direction) -> Query {
+    fn query(&self, sample: Sample, direction: TreeRoot) -> Query {
         let tool = sample
             .robot
             .as_ref()
@@ -140,7 +146,7 @@ impl<'a> Search<'a> {
         Query {
             sample,
             tool,
-            direction,
+            order: crate::tree::order_of(direction),
         }
     }
 
@@ -150,7 +156,7 @@ impl<'a> Search<'a> {
         let sw = Stopwatch::start();
         let best = tree.nearest(q, self.metric);
         let mut pick = best.map(|b| b.0);
-        if tree.direction == Direction::Backward {
+        if tree.direction == TreeRoot::Goal {
             let problem = self.problem;
             // Subspaces that neither the sample nor the goal fixes are drawn at random; a draw in
             // collision is retried a few times rather than wasting the iteration.
@@ -188,7 +194,7 @@ impl<'a> Search<'a> {
                 }
             }
         }
-        sw.stop(&mut self.stats.nn_s);
+        sw.stop(&mut self.times.nn_s);
         pick
     }
 
@@ -205,7 +211,7 @@ impl<'a> Search<'a> {
         let sw = Stopwatch::start();
         let vertex = tree.configs[at].clone();
         let result = match tree.direction {
-            Direction::Forward => {
+            TreeRoot::Start => {
                 // Each primitive application is checked and added as soon as it is made, so
                 // nothing is computed beyond the first collision.
                 let Search {
@@ -245,7 +251,7 @@ impl<'a> Search<'a> {
                     added_any && complete && plan.reached,
                 )
             }
-            Direction::Backward => 'backward: {
+            TreeRoot::Goal => 'backward: {
                 // A backward motion is of use only whole, so a primitive application seen to
                 // collide is dropped at once and the next useful primitive tried (a push may
                 // get in where a carry collides). Discrete probes screen each application;
@@ -286,8 +292,8 @@ impl<'a> Search<'a> {
             }
         };
         match phase {
-            Phase::Propagate => sw.stop(&mut self.stats.propagate_s),
-            Phase::Connect => sw.stop(&mut self.stats.connect_s),
+            Phase::Propagate => sw.stop(&mut self.times.propagate_s),
+            Phase::Connect => sw.stop(&mut self.times.connect_s),
         }
         result
     }
@@ -295,10 +301,8 @@ impl<'a> Search<'a> {
     /// Lines 4–7 of Algorithm 1: sample and extend `tree`; the last vertex added.
     fn grow(&mut self, tree: &mut Tree) -> Option<usize> {
         let sw = Stopwatch::start();
-        let sample = self
-            .sampler
-            .sample(self.problem, tree.direction, &mut self.rng);
-        sw.stop(&mut self.stats.sampling_s);
+        let sample = sample_for(self.sampler, self.problem, tree.direction, &mut self.rng);
+        sw.stop(&mut self.times.sampling_s);
         let robot_free = sample.robot.is_none();
         let q = self.query(sample, tree.direction);
         let at = self.nearest(tree, &q)?;
@@ -329,7 +333,7 @@ impl<'a> Search<'a> {
         v: usize,
         bwd: &mut Tree,
     ) -> Option<(usize, usize)> {
-        let q = self.query(Sample::full(&fwd.configs[v]), Direction::Backward);
+        let q = self.query(Sample::full(&fwd.configs[v]), TreeRoot::Goal);
         let w = self.nearest(bwd, &q)?;
         if bwd.configs[w] == fwd.configs[v] {
             return Some((v, w));
@@ -362,12 +366,20 @@ impl Planner for Mopl {
         &self.name
     }
 
-    fn check(&self, problem: &Problem) -> Result<(), String> {
+    fn specs(&self) -> PlannerSpecs {
+        PlannerSpecs {
+            sampler: true,
+            metric: true,
+            index: true,
+        }
+    }
+
+    fn check(&self, problem: &Problem) -> Result<(), TaskError> {
         if problem.primitives.is_empty() {
-            return Err(
-                "MOPL grows its trees with the scenario's primitives, and `primitives` lists none"
-                    .into(),
-            );
+            return Err(TaskError::part(
+                "primitives",
+                "MOPL grows its trees with the scenario's primitives, and `primitives` lists none",
+            ));
         }
         Ok(())
     }
@@ -378,23 +390,32 @@ impl Planner for Mopl {
         let (queries0, free0) = problem.world.counts();
         let mut s = Search {
             problem,
-            sampler: ctx.sampler,
-            metric: ctx.metric,
+            sampler: ctx.sampler(),
+            metric: ctx.metric(),
             p: &self.p,
             rng: Rng::seed_from_u64(ctx.seed),
             ext: Extender::new(problem, self.p.extend_step),
             stats: PlanStats::default(),
+            times: Times::default(),
+            restarts: 0,
         };
         let start = problem.start.clone();
+        // The scenario's index, or the bucketed one: all answer alike, so only speed differs.
+        let index = || -> Box<dyn NearestIndex> {
+            match ctx.index {
+                Some(b) => b.build(),
+                None => Box::new(BucketIndex::new()),
+            }
+        };
         let fresh = || {
-            let mut fwd = Tree::new(Direction::Forward, self.index());
+            let mut fwd = Tree::new(TreeRoot::Start, index());
             fwd.add(
                 start.clone(),
                 problem.robot.tool_pose(&start.robot),
                 None,
                 None,
             );
-            (fwd, Tree::new(Direction::Backward, self.index()))
+            (fwd, Tree::new(TreeRoot::Goal, index()))
         };
         let (mut fwd, mut bwd) = fresh();
         // Vertices and edges of the trees of earlier attempts (restarts).
@@ -413,8 +434,7 @@ impl Planner for Mopl {
             found = Some(Trajectory {
                 segments: vec![Segment::line(
                     name,
-                    PrimitiveKind::Transit,
-                    Contact::Free,
+                    Contact::FREE,
                     start.clone(),
                     start.clone(),
                 )],
@@ -437,7 +457,7 @@ impl Planner for Mopl {
                 old_edges += fwd.edge_count() + bwd.edge_count();
                 (fwd, bwd) = fresh();
                 attempt_start = s.stats.iterations;
-                s.stats.restarts += 1;
+                s.restarts += 1;
                 forward_active = true;
             }
             s.stats.iterations += 1;
@@ -477,13 +497,22 @@ impl Planner for Mopl {
             shortcut_transits(t, &mut ext.checker, self.p.shortcut_attempts, rng, straight)
         });
         let mut stats = s.stats;
+        for (name, value) in [
+            (figures::SAMPLING_S, s.times.sampling_s),
+            (figures::NN_S, s.times.nn_s),
+            (figures::PROPAGATE_S, s.times.propagate_s),
+            (figures::CONNECT_S, s.times.connect_s),
+            (figures::RESTARTS, s.restarts as f64),
+        ] {
+            stats.add_extra(name, value);
+        }
         stats.vertices = (old_vertices + fwd.len() + bwd.len()) as u64;
         stats.edges = (old_edges + fwd.edge_count() + bwd.edge_count()) as u64;
         let (queries, free) = problem.world.counts();
         stats.collision_checks = queries - queries0;
         stats.collision_checks_free = free - free0;
         if let Some(t) = &trajectory {
-            stats.record_path(t, &*problem.robot, problem.resolution);
+            stats.record_path(t, problem);
         }
         stats.total_s = run.started().elapsed().as_secs_f64();
         Outcome {

@@ -11,9 +11,37 @@ use std::collections::HashMap;
 use std::num::NonZero;
 
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
-use mopl_core::metric::{Metric, Query, ToolBox};
+use mopl_core::metric::{Metric, MetricBounds, Query, ToolBox};
 use mopl_core::nn::consider;
-use mopl_core::{Config, Iso3, NearestIndex, ObjectPose};
+use mopl_core::{Config, IndexBuilder, Iso3, NearestIndex, ObjectPose};
+
+/// Builds [`BucketIndex`]es.
+#[derive(Debug, Clone)]
+pub struct BucketIndexBuilder {
+    name: String,
+}
+
+impl BucketIndexBuilder {
+    /// The builder, registered as `name`.
+    pub fn new(name: impl Into<String>) -> Self {
+        BucketIndexBuilder { name: name.into() }
+    }
+}
+
+impl IndexBuilder for BucketIndexBuilder {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn build(&self) -> Box<dyn NearestIndex> {
+        Box::new(BucketIndex::new())
+    }
+}
+
+/// The metric's lower bound over a group, 0 when the metric has none.
+fn group_bound(bounds: Option<&dyn MetricBounds>, b: &Bucket, q: &Query) -> f64 {
+    bounds.map_or(0.0, |m| m.group_lower_bound(&b.objects, &b.tools, q))
+}
 
 /// Vertices that share one assignment of object poses.
 #[derive(Debug, Clone)]
@@ -92,11 +120,8 @@ impl BucketIndex {
         configs: &[Config],
         tools: &[Iso3],
     ) -> Option<(usize, f64)> {
-        let bounds: Vec<f64> = self
-            .buckets
-            .iter()
-            .map(|b| metric.group_lower_bound(&b.objects, &b.tools, q))
-            .collect();
+        let mb = metric.bounds();
+        let bounds: Vec<f64> = self.buckets.iter().map(|b| group_bound(mb, b, q)).collect();
         let scan = |b: usize, best: &mut Option<(usize, f64)>| {
             for &id in &self.buckets[b].ids {
                 consider(best, id, q, metric, configs, tools);
@@ -128,13 +153,13 @@ impl BucketIndex {
         configs: &[Config],
         tools: &[Iso3],
     ) -> Option<(usize, f64)> {
+        let mb = metric.bounds();
         let mut bounds = vec![f64::NAN; self.buckets.len()];
         let mut best: Option<(usize, f64)> = None;
         let mut eval = |id: usize, best: &mut Option<(usize, f64)>| {
             let b = self.bucket_of[id] as usize;
             if bounds[b].is_nan() {
-                let bucket = &self.buckets[b];
-                bounds[b] = metric.group_lower_bound(&bucket.objects, &bucket.tools, q);
+                bounds[b] = group_bound(mb, &self.buckets[b], q);
             }
             if best.is_some_and(|(_, bd)| bounds[b] > bd + slack(bd)) {
                 return;
@@ -169,7 +194,7 @@ impl BucketIndex {
         // and each vertex by the tool bound.
         for (b, bucket) in self.buckets.iter().enumerate() {
             if bounds[b].is_nan() {
-                bounds[b] = metric.group_lower_bound(&bucket.objects, &bucket.tools, q);
+                bounds[b] = group_bound(mb, bucket, q);
             }
             if best.is_some_and(|(_, bd)| bounds[b] > bd + slack(bd)) {
                 continue;
@@ -216,7 +241,7 @@ impl NearestIndex for BucketIndex {
         configs: &[Config],
         tools: &[Iso3],
     ) -> Option<(usize, f64)> {
-        let beta = metric.tool_lower_bound_factor();
+        let beta = metric.bounds().map_or(0.0, |b| b.tool_lower_bound_factor());
         match &q.tool {
             Some(t) if beta > 0.0 && beta.is_finite() => {
                 let v = t.translation.vector;
@@ -234,8 +259,8 @@ impl NearestIndex for BucketIndex {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{SummedMetric, SummedMetricParams};
-    use mopl_core::metric::Direction;
+    use crate::{ApproachParams, SummedMetric, SummedMetricParams};
+    use mopl_core::metric::Order;
     use mopl_core::{LinearScan, Sample};
     use proptest::prelude::*;
 
@@ -259,7 +284,7 @@ mod tests {
             })
     }
 
-    fn sample() -> impl Strategy<Value = (Sample, Direction)> {
+    fn sample() -> impl Strategy<Value = (Sample, Order)> {
         (
             config(),
             prop::bool::ANY,
@@ -279,9 +304,9 @@ mod tests {
                 (
                     s,
                     if fwd {
-                        Direction::Forward
+                        Order::FromVertex
                     } else {
-                        Direction::Backward
+                        Order::ToVertex
                     },
                 )
             })
@@ -303,7 +328,7 @@ mod tests {
                 joint_weight: weights.0,
                 position_weight: weights.1,
                 move_to_object_factor: weights.2,
-                approach_distance: weights.3,
+                approach: ApproachParams::Behind(weights.3),
                 orientation_weight: 0.0,
                 ..Default::default()
             }).unwrap();
@@ -316,7 +341,7 @@ mod tests {
                 if id % 37 == 0 {
                     // Query while the index grows, across kd-tree rebuilds.
                     for (s, dir) in &queries {
-                        let q = Query { sample: s.clone(), tool: s.robot.as_ref().map(|r| tool(r)), direction: *dir };
+                        let q = Query { sample: s.clone(), tool: s.robot.as_ref().map(|r| tool(r)), order: *dir };
                         prop_assert_eq!(
                             fast.nearest(&q, &metric, &configs[..=id], &tools[..=id]),
                             slow.nearest(&q, &metric, &configs[..=id], &tools[..=id])
@@ -325,7 +350,7 @@ mod tests {
                 }
             }
             for (s, dir) in &queries {
-                let q = Query { sample: s.clone(), tool: s.robot.as_ref().map(|r| tool(r)), direction: *dir };
+                let q = Query { sample: s.clone(), tool: s.robot.as_ref().map(|r| tool(r)), order: *dir };
                 prop_assert_eq!(fast.nearest(&q, &metric, &configs, &tools), slow.nearest(&q, &metric, &configs, &tools));
             }
         }

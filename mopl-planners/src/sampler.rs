@@ -1,8 +1,9 @@
 //! The sampler of Section III-B.2: focus an object (on a support) or the robot, and set every
 //! other subspace to its start, its goal, or leave it undefined.
 
-use mopl_core::metric::Direction;
-use mopl_core::{ObjectPose, Problem, PropagateCtx, Rng, Sample, Sampler};
+use mopl_core::{
+    ObjectPose, ParamError, Problem, PropagateCtx, Rng, Sample, Sampler, TreeRoot, TreeSampler,
+};
 use rand::RngExt;
 use serde::Deserialize;
 
@@ -53,7 +54,7 @@ pub struct MoplSampler {
 
 impl MoplSampler {
     /// Checks the probabilities and builds the sampler, registered as `name`.
-    pub fn new(name: impl Into<String>, p: MoplSamplerParams) -> Result<Self, String> {
+    pub fn new(name: impl Into<String>, p: MoplSamplerParams) -> Result<Self, ParamError> {
         let probs = [
             ("object_focus", p.object_focus),
             ("robot_goal", p.robot_goal),
@@ -64,13 +65,19 @@ impl MoplSampler {
         ];
         for (n, v) in probs {
             if !(0.0..=1.0).contains(&v) {
-                return Err(format!("{n} must be a probability in [0, 1], got {v}"));
+                return Err(ParamError::new(
+                    n,
+                    format!("{n} must be a probability in [0, 1], got {v}"),
+                ));
             }
         }
         if p.goal_object_undefined + p.goal_object_goal > 1.0 + 1e-12 {
-            return Err(format!(
-                "goal_object_undefined + goal_object_goal must not exceed 1, got {}",
-                p.goal_object_undefined + p.goal_object_goal
+            return Err(ParamError::new(
+                "goal_object_goal",
+                format!(
+                    "goal_object_undefined + goal_object_goal must not exceed 1, got {}",
+                    p.goal_object_undefined + p.goal_object_goal
+                ),
             ));
         }
         Ok(MoplSampler {
@@ -144,13 +151,9 @@ impl MoplSampler {
     }
 }
 
-impl Sampler for MoplSampler {
-    fn name(&self) -> &str {
-        &self.name
-    }
-
-    fn sample(&self, problem: &Problem, direction: Direction, rng: &mut Rng) -> Sample {
-        let mirror = self.p.mirror_backward && direction == Direction::Backward;
+impl TreeSampler for MoplSampler {
+    fn sample_for(&self, problem: &Problem, root: TreeRoot, rng: &mut Rng) -> Sample {
+        let mirror = self.p.mirror_backward && root == TreeRoot::Goal;
         let n = problem.objects.len();
         let mut s = Sample::undefined(n);
         let focus = (n > 0 && rng.random_bool(self.p.object_focus)).then(|| rng.random_range(0..n));
@@ -186,6 +189,21 @@ impl Sampler for MoplSampler {
             s.objects[j] = self.other_object(problem, j, mirror, rng);
         }
         s
+    }
+}
+
+impl Sampler for MoplSampler {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// A sample for a tree grown from the start.
+    fn sample(&self, problem: &Problem, rng: &mut Rng) -> Sample {
+        self.sample_for(problem, TreeRoot::Start, rng)
+    }
+
+    fn per_tree(&self) -> Option<&dyn TreeSampler> {
+        Some(self)
     }
 
     fn robot(&self, problem: &Problem, rng: &mut Rng) -> Vec<f64> {
@@ -240,9 +258,7 @@ mod tests {
             ..Default::default()
         };
         assert!(
-            MoplSampler::new("mopl", bad)
-                .unwrap_err()
-                .contains("object_focus")
+            MoplSampler::new("mopl", bad).unwrap_err().param.as_deref() == Some("object_focus")
         );
         let sum = MoplSamplerParams {
             goal_object_undefined: 0.7,

@@ -2,7 +2,7 @@
 //! primitive (objects fixed), kept when the straight joint-space line between two of the run's
 //! vertices is collision-free.
 
-use mopl_core::{Config, Contact, PrimitiveKind, Rng, Segment, Trajectory};
+use mopl_core::{Config, Contact, Rng, Segment, Trajectory};
 use rand::RngExt;
 
 use crate::extend::Checker;
@@ -31,14 +31,13 @@ pub fn shortcut_transits(
             shorten(&mut pts, checker, attempts, rng);
             out.push(Segment {
                 primitive: run[0].primitive.clone(),
-                kind: PrimitiveKind::Transit,
-                contact: Contact::Free,
+                contact: Contact::FREE,
                 waypoints: pts,
             });
             run.clear();
         };
     for s in traj.segments {
-        let joins = s.contact == Contact::Free && straight(&s.primitive);
+        let joins = s.contact.is_free() && straight(&s.primitive);
         if joins && run.last().is_none_or(|r| r.primitive == s.primitive) {
             run.push(s);
         } else if joins {
@@ -60,7 +59,7 @@ fn shorten(pts: &mut Vec<Config>, checker: &mut Checker, attempts: usize, rng: &
         let p = pts[0].clone();
         pts.push(p);
     }
-    let scope = checker.scope(&Contact::Free);
+    let scope = checker.scope(&Contact::FREE);
     for _ in 0..attempts {
         if pts.len() < 3 {
             break;

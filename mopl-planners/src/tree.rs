@@ -1,7 +1,8 @@
 //! A search tree: vertices (configurations with cached tool poses), parent links, the motion on
 //! each edge, and the nearest-neighbour index over the vertices.
 
-use mopl_core::metric::{Direction, Metric, Query};
+use mopl_core::metric::{Metric, Order, Query};
+use mopl_core::sampler::TreeRoot;
 use mopl_core::{Config, Iso3, NearestIndex, Segment};
 
 /// The motion between a vertex and its parent, forward in time, and which ESP segment it came
@@ -17,7 +18,7 @@ pub struct Edge {
 /// One tree of the bidirectional search.
 pub struct Tree {
     /// Forward trees grow from the start; backward trees from goal configurations.
-    pub direction: Direction,
+    pub direction: TreeRoot,
     /// Vertex configurations.
     pub configs: Vec<Config>,
     /// Tool pose of each vertex.
@@ -31,7 +32,7 @@ pub struct Tree {
 
 impl Tree {
     /// An empty tree.
-    pub fn new(direction: Direction, nn: Box<dyn NearestIndex>) -> Tree {
+    pub fn new(direction: TreeRoot, nn: Box<dyn NearestIndex>) -> Tree {
         Tree {
             direction,
             configs: Vec::new(),
@@ -69,9 +70,15 @@ impl Tree {
         id
     }
 
-    /// The nearest vertex to `q` (whose direction must be this tree's).
+    /// The order of motions between this tree's vertices and new configurations: away from
+    /// the vertices in a forward tree, towards them in a backward one.
+    pub fn order(&self) -> Order {
+        order_of(self.direction)
+    }
+
+    /// The nearest vertex to `q` (whose order must be this tree's).
     pub fn nearest(&self, q: &Query, metric: &dyn Metric) -> Option<(usize, f64)> {
-        debug_assert_eq!(q.direction, self.direction);
+        debug_assert_eq!(q.order, self.order());
         self.nn.nearest(q, metric, &self.configs, &self.tools)
     }
 
@@ -84,7 +91,7 @@ impl Tree {
             out.push(e);
             cur = p;
         }
-        if self.direction == Direction::Forward {
+        if self.direction == TreeRoot::Start {
             out.reverse();
         }
         out
@@ -93,5 +100,14 @@ impl Tree {
     /// Number of edges.
     pub fn edge_count(&self) -> usize {
         self.edge.iter().filter(|e| e.is_some()).count()
+    }
+}
+
+/// The order of motions of a tree rooted at `root`: from its vertices when it grows forwards
+/// from the start, towards them when it grows backwards from the goal.
+pub fn order_of(root: TreeRoot) -> Order {
+    match root {
+        TreeRoot::Start => Order::FromVertex,
+        TreeRoot::Goal => Order::ToVertex,
     }
 }

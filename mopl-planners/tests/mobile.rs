@@ -7,12 +7,29 @@ use std::time::Duration;
 
 use mopl_core::problem::ProblemParts;
 use mopl_core::{
-    CoordGoal, Goal, Iso3, Object, ObjectGoal, ObjectPose, PlanContext, Planner, Problem, Shape,
-    Support, Termination, Vec3,
+    ContactKind, ContactKinds, CoordGoal, Goal, IndexBuilder, Iso3, LinearScanBuilder, Object,
+    ObjectGoal, ObjectPose, PlanContext, Planner, Problem, Shape, Support, Termination, Vec3,
 };
 use mopl_planners::{
-    Mopl, MoplParams, MoplSampler, MoplSamplerParams, NnKind, SummedMetric, SummedMetricParams,
+    ApproachParams, BucketIndexBuilder, Mopl, MoplParams, MoplSampler, MoplSamplerParams,
+    SummedMetric, SummedMetricParams,
 };
+
+/// The nearest-neighbour index of a run.
+#[derive(Clone, Copy)]
+enum NnKind {
+    Linear,
+    Bucketed,
+}
+
+impl NnKind {
+    fn builder(self) -> Box<dyn IndexBuilder> {
+        match self {
+            NnKind::Linear => Box::new(LinearScanBuilder::new("linear")),
+            NnKind::Bucketed => Box::new(BucketIndexBuilder::new("bucketed")),
+        }
+    }
+}
 use mopl_primitives::{Push, PushParams, Transit, TransitParams};
 use mopl_robots::{PlanarBase, PlanarBaseParams};
 
@@ -71,6 +88,8 @@ fn mobile_blocked() -> Problem {
         }],
         sampling_box: None,
         primitives: vec![Box::new(transit), Box::new(push)],
+        contact_kinds: ContactKinds::new([ContactKind::push()]).unwrap(),
+        labels: Vec::new(),
         start: mopl_core::Config {
             robot: vec![1.9, 1.9],
             objects: starts
@@ -96,8 +115,8 @@ fn run_on(problem: &Problem, seed: u64, nn: NnKind) -> mopl_core::Outcome {
     run_with(
         problem,
         seed,
+        nn,
         MoplParams {
-            nn,
             max_chain: 12,
             random_goal_roots: false,
             ..Default::default()
@@ -105,7 +124,7 @@ fn run_on(problem: &Problem, seed: u64, nn: NnKind) -> mopl_core::Outcome {
     )
 }
 
-fn run_with(problem: &Problem, seed: u64, params: MoplParams) -> mopl_core::Outcome {
+fn run_with(problem: &Problem, seed: u64, nn: NnKind, params: MoplParams) -> mopl_core::Outcome {
     let sampler = MoplSampler::new(
         "mopl",
         MoplSamplerParams {
@@ -127,7 +146,7 @@ fn run_with(problem: &Problem, seed: u64, params: MoplParams) -> mopl_core::Outc
             orientation_weight: 0.0,
             moving_object_penalty: 0.6,
             move_to_object_penalty: 0.1,
-            approach_distance: 0.41,
+            approach: ApproachParams::Behind(0.41),
             ..Default::default()
         },
     )
@@ -135,8 +154,9 @@ fn run_with(problem: &Problem, seed: u64, params: MoplParams) -> mopl_core::Outc
     let planner = Mopl::new("mopl", params).unwrap();
     planner.plan(&PlanContext {
         problem,
-        sampler: &sampler,
-        metric: &metric,
+        sampler: Some(&sampler),
+        metric: Some(&metric),
+        index: Some(&*nn.builder()),
         // An iteration cap, not a time limit, decides: a loaded machine then cannot fail a
         // seed that solves. The time limit only guards against a hang.
         termination: Termination {
@@ -179,7 +199,7 @@ fn connecting_from_the_forward_tree_gives_valid_plans() {
             connect_forward: true,
             ..Default::default()
         };
-        let o = run_with(&problem, seed, params);
+        let o = run_with(&problem, seed, NnKind::Bucketed, params);
         assert!(o.solved(), "seed {seed}: {:?} {:?}", o.kind, o.stats);
         let t = o.trajectory.unwrap();
         if let Err(v) = mopl_core::validate(&problem, &t, &Default::default()) {
@@ -239,7 +259,7 @@ fn walking_a_path_is_sound_and_not_vacuous() {
     // every point of the line, sampled 40 times finer, is free; and some lines are not.
     let p = mobile_blocked();
     let mut checker = mopl_planners::extend::Checker::new(&p);
-    let scope = checker.scope(&mopl_core::Contact::Free);
+    let scope = checker.scope(&mopl_core::Contact::FREE);
     let (mut free, mut blocked) = (0, 0);
     for (a, b, path) in random_lines(&p, 9, 300) {
         let n = path.len() - 1;
@@ -267,7 +287,7 @@ fn probes_reject_only_motions_the_check_rejects() {
     // some motions, else it screens nothing.
     let p = mobile_blocked();
     let mut checker = mopl_planners::extend::Checker::new(&p);
-    let scope = checker.scope(&mopl_core::Contact::Free);
+    let scope = checker.scope(&mopl_core::Contact::FREE);
     let (mut screened_out, mut passed_but_blocked) = (0, 0);
     for (a, b, path) in random_lines(&p, 11, 300) {
         let line = [a.clone(), b.clone()];

@@ -2,7 +2,7 @@
 //! kinematics at closely spaced points, each solve warm-started from the last.
 
 use mopl_core::robot::{IkGoal, Orientation};
-use mopl_core::{Config, Contact, Iso3, Point3, PrimitiveKind, PropagateCtx, Segment};
+use mopl_core::{Config, Contact, Iso3, ParamError, Point3, PropagateCtx, Segment};
 use nalgebra::UnitQuaternion;
 use serde::Deserialize;
 
@@ -36,17 +36,10 @@ impl Default for CartesianParams {
 
 impl CartesianParams {
     /// Checks that both values are finite and positive.
-    pub fn check(&self) -> Result<(), String> {
-        for (n, v) in [
-            ("step", self.step),
-            ("max_joint_step", self.max_joint_step),
-            ("max_deviation", self.max_deviation),
-        ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(format!("{n} must be a finite number > 0, got {v}"));
-            }
-        }
-        Ok(())
+    pub fn check(&self) -> Result<(), ParamError> {
+        ParamError::positive("step", self.step)?;
+        ParamError::positive("max_joint_step", self.max_joint_step)?;
+        ParamError::positive("max_deviation", self.max_deviation)
     }
 }
 
@@ -173,13 +166,8 @@ pub fn straight_segment(
     }
     let mut waypoints = vec![config(0.0, q0.to_vec())];
     waypoints.extend(path.into_iter().map(|(s, q)| config(s, q)));
-    let kind = match contact {
-        Contact::Free => PrimitiveKind::Transit,
-        _ => PrimitiveKind::Transfer,
-    };
     let segment = Segment {
         primitive: name.to_owned(),
-        kind,
         contact,
         waypoints,
     };

@@ -1,9 +1,10 @@
-//! Grasps of upright objects by an arm's tool: the tool's pose relative to the object, its free
-//! turn about the vertical, and the approach and lift distances shared by `Pickup` and
-//! `TransferRigid`.
+//! Grasps of upright objects by an arm's tool, in the shared grasp model
+//! ([`mopl_core::grasp`]): one family, the tool's orientation relative to the object and its
+//! free turn about the object's axis; and the approach and lift distances shared by `Pickup`
+//! and `TransferRigid`.
 
-use mopl_core::robot::{IkGoal, Orientation};
-use mopl_core::{Iso3, ObjectPose, Point3, Problem, Vec3};
+use mopl_core::robot::IkGoal;
+use mopl_core::{Grasp, GraspFamily, Iso3, ObjectPose, ParamError, Problem, Vec3};
 use nalgebra::{Translation3, UnitQuaternion};
 use serde::Deserialize;
 
@@ -41,50 +42,47 @@ impl Default for GraspParams {
     }
 }
 
+/// The contact kind of a held object ([`ContactKind::hold`](mopl_core::ContactKind::hold)).
+pub const HOLD: &str = "hold";
+
 /// Largest error (m or rad) of a configuration said to hold an object in a given grasp.
 pub const HOLD_TOLERANCE: f64 = 1e-5;
 
 impl GraspParams {
     /// Checks every value.
-    pub fn check(&self) -> Result<(), String> {
-        self.cartesian.check()?;
-        if !self.height.is_finite() || !self.rpy.iter().all(|v| v.is_finite()) {
-            return Err("grasp height and rpy must be finite".into());
+    pub fn check(&self) -> Result<(), ParamError> {
+        self.cartesian.check().map_err(|e| e.within("cartesian"))?;
+        if !self.height.is_finite() {
+            return Err(ParamError::new("height", "grasp height must be finite"));
         }
-        for (n, v) in [("approach", self.approach), ("lift", self.lift)] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(format!("{n} must be a finite number >= 0, got {v}"));
-            }
+        if !self.rpy.iter().all(|v| v.is_finite()) {
+            return Err(ParamError::new("rpy", "grasp rpy must be finite"));
         }
-        Ok(())
+        ParamError::non_negative("approach", self.approach)?;
+        ParamError::non_negative("lift", self.lift)
     }
 
-    /// The tool orientation grasping an object at `pose` with grasp yaw 0.
-    fn nominal(&self, pose: &ObjectPose) -> UnitQuaternion<f64> {
-        UnitQuaternion::from_axis_angle(&Vec3::z_axis(), pose.yaw)
-            * UnitQuaternion::from_euler_angles(self.rpy[0], self.rpy[1], self.rpy[2])
+    /// The grasps these parameters describe: the tool `height` above the object's centre along
+    /// its axis, oriented by `rpy` relative to the object, free to turn about the object's
+    /// axis (an upright object's axis is the vertical).
+    pub fn family(&self) -> GraspFamily {
+        GraspFamily {
+            rotation: UnitQuaternion::from_euler_angles(self.rpy[0], self.rpy[1], self.rpy[2]),
+            centre: Vec3::new(0.0, 0.0, self.height),
+            offsets: Vec::new(),
+            free_turn: Some(Vec3::z_axis()),
+        }
     }
 
     /// The 5-D IK goal of grasping an object at `pose`: the tool at the grasp point, its turn
-    /// about the vertical free.
+    /// about the object's axis free.
     pub fn goal(&self, pose: &ObjectPose) -> IkGoal {
-        IkGoal {
-            position: Point3::new(pose.x, pose.y, pose.z + self.height),
-            orientation: Orientation::FreeAbout {
-                axis: Vec3::z_axis(),
-                nominal: self.nominal(pose),
-            },
-        }
+        self.family().ik_goal(pose)
     }
 
-    /// Does the tool pose `tool` grasp an object at `pose` (any grasp yaw)?
+    /// Does the tool pose `tool` grasp an object at `pose` (any turn about its axis)?
     pub fn grasps(&self, tool: &Iso3, pose: &ObjectPose) -> bool {
-        let g = self.goal(pose);
-        let dp = (tool.translation.vector - g.position.coords).norm();
-        // A turn about the vertical leaves the vertical fixed.
-        let rel = tool.rotation * self.nominal(pose).inverse();
-        let tilt = (rel * Vec3::z() - Vec3::z()).norm();
-        dp <= HOLD_TOLERANCE && tilt <= HOLD_TOLERANCE
+        self.family().holds(tool, pose, HOLD_TOLERANCE)
     }
 
     /// The tool pose `along` metres back along its own z axis from `tool`.
@@ -110,11 +108,11 @@ pub fn held_object(c: &mopl_core::Config, problem: &Problem) -> Option<usize> {
 }
 
 /// The grasp of `pose` by the tool at `tool`: the object's pose in the tool frame.
-pub fn grasp_of(tool: &Iso3, pose: &ObjectPose) -> Iso3 {
-    tool.inverse() * pose.isometry()
+pub fn grasp_of(tool: &Iso3, pose: &ObjectPose) -> Grasp {
+    Grasp::of(tool, pose)
 }
 
 /// The tool pose that holds an object at `pose` with grasp `grasp`.
-pub fn tool_for(pose: &ObjectPose, grasp: &Iso3) -> Iso3 {
-    pose.isometry() * grasp.inverse()
+pub fn tool_for(pose: &ObjectPose, grasp: &Grasp) -> Iso3 {
+    grasp.tool_pose(pose)
 }

@@ -2,15 +2,15 @@
 //! support along the tool axis, close the grasp (its turn about the vertical free) and lift.
 
 use mopl_core::{
-    Config, Contact, ObjectPose, Primitive, PrimitiveKind, Problem, PropagateCtx, Propagation,
-    Segment, Vec3,
+    Config, Contact, ObjectPose, ParamError, Primitive, PrimitiveKind, Problem, PropagateCtx,
+    Propagation, Segment, Vec3,
 };
 use nalgebra::Translation3;
 use serde::Deserialize;
 
 use crate::Transit;
 use crate::cartesian::{pose_goal, straight_segment};
-use crate::grasp::{GraspParams, grasp_of, tool_for};
+use crate::grasp::{GraspParams, HOLD, grasp_of, tool_for};
 
 /// Parameters of [`Pickup`].
 #[derive(Debug, Clone, Default, PartialEq, Deserialize)]
@@ -30,8 +30,12 @@ pub struct Pickup {
 
 impl Pickup {
     /// The primitive, registered as `name`; `transit` reaches the pre-grasp pose.
-    pub fn new(name: impl Into<String>, p: PickupParams, transit: Transit) -> Result<Self, String> {
-        p.grasp.check()?;
+    pub fn new(
+        name: impl Into<String>,
+        p: PickupParams,
+        transit: Transit,
+    ) -> Result<Self, ParamError> {
+        p.grasp.check().map_err(|e| e.within("grasp"))?;
         Ok(Pickup {
             name: name.into(),
             p,
@@ -47,6 +51,10 @@ impl Primitive for Pickup {
 
     fn kind(&self) -> PrimitiveKind {
         PrimitiveKind::Transfer
+    }
+
+    fn contact_kinds(&self) -> Vec<&str> {
+        vec![HOLD]
     }
 
     /// Useful when every object rests on a support and some object must move.
@@ -68,7 +76,7 @@ impl Primitive for Pickup {
             .moved_objects(towards, problem.tolerance)
             .map(|i| (i, (from.objects[i].position().coords - tool).norm_squared()))
             .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
-        let Some((i, _)) = nearest else {
+        let (Some((i, _)), Some(hold)) = (nearest, problem.contact_kinds.id(HOLD)) else {
             return Propagation::default();
         };
         let g = &self.p.grasp;
@@ -102,7 +110,7 @@ impl Primitive for Pickup {
         let (approach, complete) = straight_segment(
             ctx,
             &self.name,
-            Contact::Free,
+            Contact::FREE,
             &q_pre,
             &t_pre,
             &t_grasp,
@@ -129,7 +137,7 @@ impl Primitive for Pickup {
         let (lift, _) = straight_segment(
             ctx,
             &self.name,
-            Contact::Hold { object: i },
+            Contact::with(hold, i),
             &q_at,
             &t_at,
             &t_up,

@@ -3,10 +3,11 @@
 //! slides on its support. A round base pushes along one joint-space line; an arm holds its hand
 //! at a set orientation and follows the push as a Cartesian line by IK.
 
+use mopl_core::primitive::Approach;
 use mopl_core::robot::{IkGoal, Orientation};
 use mopl_core::{
-    Config, Contact, ObjectPose, Point3, Primitive, PrimitiveKind, Problem, PropagateCtx,
-    Propagation, Segment,
+    Config, Contact, ObjectPose, ParamError, Point3, Primitive, PrimitiveKind, Problem,
+    PropagateCtx, Propagation, Segment,
 };
 use nalgebra::{Translation3, UnitQuaternion};
 use rand::RngExt;
@@ -109,13 +110,16 @@ pub struct Push {
 /// Shortest push worth making (m): below this, pushing is numerical noise.
 const MIN_PUSH: f64 = 1e-6;
 
+/// The contact kind of a push ([`ContactKind::push`](mopl_core::ContactKind::push)).
+pub const CONTACT: &str = "push";
+
 impl Push {
     /// The primitive, registered as `name`; `transit` reaches the pushing pose.
     pub fn new(
         name: impl Into<String>,
         params: PushParams,
         transit: Transit,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, ParamError> {
         // A hand may hold its tool frame level with or past the object's centre (a palm push
         // with the fingers around the object); a round body must stand behind it.
         let stand_ok = match params.hand {
@@ -123,39 +127,48 @@ impl Push {
             None => params.stand_off.is_finite() && params.stand_off > 0.0,
         };
         if !stand_ok {
-            return Err(format!(
-                "stand_off must be a finite number{}, got {}",
-                if params.hand.is_some() { "" } else { " > 0" },
-                params.stand_off
+            return Err(ParamError::new(
+                "stand_off",
+                format!(
+                    "stand_off must be a finite number{}, got {}",
+                    if params.hand.is_some() { "" } else { " > 0" },
+                    params.stand_off
+                ),
             ));
         }
         if let Some(c) = &params.cartesian {
-            c.check()?;
+            c.check().map_err(|e| e.within("cartesian"))?;
         }
         if params.max_joint_motion.is_nan() || params.max_joint_motion <= 0.0 {
-            return Err(format!(
-                "max_joint_motion must be > 0, got {}",
-                params.max_joint_motion
+            return Err(ParamError::new(
+                "max_joint_motion",
+                format!(
+                    "max_joint_motion must be > 0, got {}",
+                    params.max_joint_motion
+                ),
             ));
         }
-        for (n, v) in [
-            ("approach", params.approach),
-            ("approach_height", params.approach_height),
-        ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(format!("{n} must be a finite number >= 0, got {v}"));
-            }
-        }
+        ParamError::non_negative("approach", params.approach)?;
+        ParamError::non_negative("approach_height", params.approach_height)?;
         if let Some(h) = &params.hand
             && ![h.yaw, h.tilt, h.roll].iter().all(|v| v.is_finite())
         {
-            return Err("hand yaw, tilt and roll must be finite".into());
+            return Err(ParamError::new(
+                "hand",
+                "hand yaw, tilt and roll must be finite",
+            ));
         }
         if params.max_length.is_nan() || params.max_length <= 0.0 {
-            return Err(format!("max_length must be > 0, got {}", params.max_length));
+            return Err(ParamError::new(
+                "max_length",
+                format!("max_length must be > 0, got {}", params.max_length),
+            ));
         }
         if !params.height_offset.is_finite() {
-            return Err("height_offset must be finite".into());
+            return Err(ParamError::new(
+                "height_offset",
+                "height_offset must be finite",
+            ));
         }
         Ok(Push {
             name: name.into(),
@@ -200,6 +213,17 @@ impl Primitive for Push {
         PrimitiveKind::Transfer
     }
 
+    fn contact_kinds(&self) -> Vec<&str> {
+        vec![CONTACT]
+    }
+
+    /// The tool stands `stand_off` behind the object along the push.
+    fn approach(&self) -> Option<Approach> {
+        Some(Approach {
+            ahead: -self.params.stand_off,
+        })
+    }
+
     /// Useful when every object rests on a support and some object must slide to another point
     /// of its support.
     fn is_useful(&self, from: &Config, towards: &Config, problem: &Problem) -> bool {
@@ -222,9 +246,10 @@ impl Primitive for Push {
                 (i, d)
             })
             .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
-        let Some((i, _)) = nearest else {
+        let (Some((i, _)), Some(kind)) = (nearest, problem.contact_kinds.id(CONTACT)) else {
             return Propagation::default();
         };
+        let contact = Contact::with(kind, i);
         let (a, b) = (from.objects[i], towards.objects[i]);
         let full = ((b.x - a.x).powi(2) + (b.y - a.y).powi(2)).sqrt();
         if full < MIN_PUSH {
@@ -272,8 +297,7 @@ impl Primitive for Push {
             let reached = pushed.approx_eq(towards, 0.0);
             segments.push(Segment::line(
                 &self.name,
-                PrimitiveKind::Transfer,
-                Contact::Push { object: i },
+                contact,
                 objects_at(q_stand),
                 pushed,
             ));
@@ -298,7 +322,7 @@ impl Primitive for Push {
             let (approach, complete) = straight_segment(
                 ctx,
                 &self.name,
-                Contact::Free,
+                Contact::FREE,
                 &q_pre,
                 &t_pre,
                 &t_stand,
@@ -352,8 +376,7 @@ impl Primitive for Push {
         let last = waypoints[waypoints.len() - 1].clone();
         segments.push(Segment {
             primitive: self.name.clone(),
-            kind: PrimitiveKind::Transfer,
-            contact: Contact::Push { object: i },
+            contact,
             waypoints,
         });
         // The hand leaves the way it came: from right behind the object, a joint-space line
@@ -364,7 +387,7 @@ impl Primitive for Push {
             let (retreat, _) = straight_segment(
                 ctx,
                 &self.name,
-                Contact::Free,
+                Contact::FREE,
                 &last.robot,
                 &t_end,
                 &(back * t_end),

@@ -4,13 +4,13 @@
 
 use mopl_core::robot::{IkGoal, Orientation};
 use mopl_core::{
-    Config, Contact, Iso3, ObjectPose, Point3, Primitive, PrimitiveKind, Problem, PropagateCtx,
-    Propagation, Segment, Vec3,
+    Config, Contact, Grasp, ObjectPose, ParamError, Point3, Primitive, PrimitiveKind, Problem,
+    PropagateCtx, Propagation, Segment, Vec3,
 };
 use serde::Deserialize;
 
 use crate::cartesian::{self, follow, max_joint_delta, straight_segment};
-use crate::grasp::{GraspParams, grasp_of, held_object, tool_for};
+use crate::grasp::{GraspParams, HOLD, grasp_of, held_object, tool_for};
 
 /// Parameters of [`TransferRigid`].
 #[derive(Debug, Clone, Default, PartialEq, Deserialize)]
@@ -29,8 +29,8 @@ pub struct TransferRigid {
 
 impl TransferRigid {
     /// The primitive, registered as `name`.
-    pub fn new(name: impl Into<String>, p: TransferRigidParams) -> Result<Self, String> {
-        p.grasp.check()?;
+    pub fn new(name: impl Into<String>, p: TransferRigidParams) -> Result<Self, ParamError> {
+        p.grasp.check().map_err(|e| e.within("grasp"))?;
         Ok(TransferRigid {
             name: name.into(),
             p,
@@ -48,7 +48,7 @@ fn carry(
     q0: &[f64],
     a: &ObjectPose,
     b: &ObjectPose,
-    grasp: &Iso3,
+    grasp: &Grasp,
     p: &GraspParams,
     twist_free: bool,
 ) -> Vec<(ObjectPose, Vec<f64>)> {
@@ -83,6 +83,10 @@ impl Primitive for TransferRigid {
         PrimitiveKind::Transfer
     }
 
+    fn contact_kinds(&self) -> Vec<&str> {
+        vec![HOLD]
+    }
+
     /// Useful when an object is held and must move.
     fn is_useful(&self, from: &Config, towards: &Config, problem: &Problem) -> bool {
         held_object(from, problem)
@@ -92,7 +96,8 @@ impl Primitive for TransferRigid {
     fn propagate(&self, from: &Config, towards: &Config, ctx: &mut PropagateCtx) -> Propagation {
         let problem = ctx.problem;
         let robot = &*problem.robot;
-        let Some(i) = held_object(from, problem) else {
+        let (Some(i), Some(kind)) = (held_object(from, problem), problem.contact_kinds.id(HOLD))
+        else {
             return Propagation::default();
         };
         let g = &self.p.grasp;
@@ -117,8 +122,7 @@ impl Primitive for TransferRigid {
         let round = problem.objects[i].shape.is_round();
         let hold_segment = |waypoints: Vec<Config>| Segment {
             primitive: self.name.clone(),
-            kind: PrimitiveKind::Transfer,
-            contact: Contact::Hold { object: i },
+            contact: Contact::with(kind, i),
             waypoints,
         };
         if !on_support {
@@ -168,7 +172,7 @@ impl Primitive for TransferRigid {
             let (back, _) = straight_segment(
                 ctx,
                 &self.name,
-                Contact::Free,
+                Contact::FREE,
                 &last.robot,
                 &t0,
                 &t1,

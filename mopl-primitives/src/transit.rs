@@ -32,13 +32,7 @@ impl Transit {
             robot: q.to_vec(),
             objects: from.objects.clone(),
         };
-        Some(Segment::line(
-            &self.name,
-            PrimitiveKind::Transit,
-            Contact::Free,
-            from.clone(),
-            to,
-        ))
+        Some(Segment::line(&self.name, Contact::FREE, from.clone(), to))
     }
 }
 

@@ -1,5 +1,7 @@
 //! `Scenario::build`: validates the spec's values, resolves plugin names through the
-//! [`Registry`], and assembles the runtime [`Problem`], sampler, metric and planner.
+//! [`Registry`], and assembles the runtime [`Problem`], the planner and the sampler, metric
+//! and index it uses; `Scenario::build_problem`, the problem alone, for checking and drawing
+//! plans.
 
 use std::collections::HashMap;
 use std::fmt;
@@ -8,8 +10,9 @@ use std::time::Duration;
 
 use mopl_core::problem::ProblemParts;
 use mopl_core::{
-    Config, CoordGoal, CoreError, Goal, Iso3, Metric, Object, ObjectGoal, ObjectPose, Planner,
-    Problem, Robot, Sampler, SamplingBox, Shape, Support, Vec3,
+    Config, ContactKinds, CoordGoal, CoreError, Goal, IndexBuilder, Iso3, Metric, Object,
+    ObjectGoal, ObjectPose, Outcome, PlanContext, Planner, Primitive, Problem, Robot, Sampler,
+    SamplingBox, Shape, Support, TaskError, Termination, Vec3,
 };
 
 use crate::error::{PluginError, RegistryError, ScenarioError};
@@ -24,10 +27,12 @@ const DEFAULT_GOAL_TOLERANCE: f64 = 1e-6;
 pub struct Built {
     /// The task.
     pub problem: Problem,
-    /// The sampler the scenario names.
-    pub sampler: Box<dyn Sampler>,
-    /// The metric the scenario names.
-    pub metric: Box<dyn Metric>,
+    /// The sampler the scenario names, when the planner uses one.
+    pub sampler: Option<Box<dyn Sampler>>,
+    /// The metric the scenario names, when the planner uses one.
+    pub metric: Option<Box<dyn Metric>>,
+    /// The index the scenario names, if any.
+    pub index: Option<Box<dyn IndexBuilder>>,
     /// The planner the scenario names.
     pub planner: Box<dyn Planner>,
     /// The scenario's default planning budget.
@@ -38,11 +43,31 @@ impl fmt::Debug for Built {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.debug_struct("Built")
             .field("problem", &self.problem)
-            .field("sampler", &self.sampler.name())
-            .field("metric", &self.metric.name())
+            .field("sampler", &self.sampler.as_ref().map(|s| s.name()))
+            .field("metric", &self.metric.as_ref().map(|m| m.name()))
+            .field("index", &self.index.as_ref().map(|i| i.name()))
             .field("planner", &self.planner.name())
             .field("timeout", &self.timeout)
             .finish()
+    }
+}
+
+impl Built {
+    /// What one run of the planner is handed: the problem, its plugins, `termination`, `seed`.
+    pub fn context(&self, termination: Termination, seed: u64) -> PlanContext<'_> {
+        PlanContext {
+            problem: &self.problem,
+            sampler: self.sampler.as_deref(),
+            metric: self.metric.as_deref(),
+            index: self.index.as_deref(),
+            termination,
+            seed,
+        }
+    }
+
+    /// One run of the planner.
+    pub fn plan(&self, termination: Termination, seed: u64) -> Outcome {
+        self.planner.plan(&self.context(termination, seed))
     }
 }
 
@@ -51,13 +76,32 @@ impl Scenario {
     /// Errors point at the offending place in the file.
     pub fn build(&self, registry: &Registry) -> Result<Built, ScenarioError> {
         let spec = self.parse()?;
-        let b = Builder {
+        self.builder(registry).build(&spec)
+    }
+
+    /// The problem alone, for checking and drawing plans: the robot, the scene, the goal, the
+    /// contact kinds and the labels segments may carry (the primitives' and the planner's
+    /// names, their plugins not built). A plan can be validated with it wherever the robot's
+    /// plugin is registered, whoever made the plan.
+    pub fn build_problem(&self, registry: &Registry) -> Result<Problem, ScenarioError> {
+        let spec = self.parse()?;
+        let b = self.builder(registry);
+        let mut labels: Vec<String> = spec
+            .primitives
+            .iter()
+            .map(|p| p.instance_name().to_owned())
+            .collect();
+        labels.push(spec.planner.instance_name().to_owned());
+        b.problem(&spec, Vec::new(), labels)
+    }
+
+    fn builder<'a>(&'a self, registry: &'a Registry) -> Builder<'a> {
+        Builder {
             src: Source::new(self.text(), self.origin()),
             text: self.text(),
             registry,
             base_dir: self.base_dir(),
-        };
-        b.build(&spec)
+        }
     }
 }
 
@@ -79,6 +123,114 @@ struct Objects {
 
 impl Builder<'_> {
     fn build(&self, spec: &ScenarioSpec) -> R<Built> {
+        self.positive("timeout", spec.timeout)?;
+        let timeout = Duration::try_from_secs_f64(spec.timeout).map_err(|_| {
+            self.invalid(
+                "timeout",
+                "a number of seconds that fits a duration",
+                spec.timeout,
+            )
+        })?;
+        let primitives = self.primitives(spec)?;
+        let planner = self.plugin(
+            "planner",
+            PluginKind::Planner,
+            &spec.planner,
+            Registry::planner,
+        )?;
+        let specs = planner.specs();
+        let planner_name = spec.planner.kind.as_str();
+        let sampler = self.used(
+            "sampler",
+            PluginKind::Sampler,
+            spec.sampler.as_ref(),
+            specs.sampler.then_some("draws samples"),
+            !specs.sampler,
+            planner_name,
+            Registry::sampler,
+        )?;
+        let mut metric = self.used(
+            "metric",
+            PluginKind::Metric,
+            spec.metric.as_ref(),
+            specs.metric.then_some("measures distances"),
+            !specs.metric,
+            planner_name,
+            Registry::metric,
+        )?;
+        // An index is the planner's own choice unless the scenario makes it.
+        let index = self.used(
+            "index",
+            PluginKind::Index,
+            spec.index.as_ref(),
+            None,
+            !specs.index,
+            planner_name,
+            Registry::index,
+        )?;
+        let problem = self.problem(spec, primitives, vec![spec.planner.instance_name().into()])?;
+        if let Some(m) = &mut metric {
+            m.prepare(&problem);
+        }
+        planner
+            .check(&problem)
+            .map_err(|e| self.task_error(planner_name, e))?;
+        Ok(Built {
+            problem,
+            sampler,
+            metric,
+            index,
+            planner,
+            timeout,
+        })
+    }
+
+    /// The plugin of one of the planner's optional inputs: built when the scenario names it;
+    /// an error when the planner `needs` one and the scenario names none, or `refuses` one
+    /// (uses none) and the scenario names it.
+    #[allow(clippy::too_many_arguments)]
+    fn used<T>(
+        &self,
+        path: &str,
+        kind: PluginKind,
+        spec: Option<&PluginSpec>,
+        needs: Option<&str>,
+        refuses: bool,
+        planner: &str,
+        get: impl for<'r> Fn(&'r Registry, &str) -> Result<&'r Factory<T>, RegistryError>,
+    ) -> R<Option<T>> {
+        match (spec, needs) {
+            (Some(_), _) if refuses => Err(ScenarioError::Plugin {
+                at: self.src.at(path),
+                kind,
+                name: spec.map_or(String::new(), |s| s.kind.clone()),
+                message: format!(
+                    "planner `{planner}` uses no {kind}; leave `{path}` out of the scenario"
+                ),
+            }),
+            (Some(s), _) => self.plugin(path, kind, s, get).map(Some),
+            (None, Some(does)) => Err(ScenarioError::Plugin {
+                at: self.src.at("planner"),
+                kind: PluginKind::Planner,
+                name: planner.to_owned(),
+                message: format!(
+                    "it {does}, so the scenario needs `{path}: (kind: …)`; registered {kind} \
+                     kinds: {}",
+                    self.registry.names(kind).join(", ")
+                ),
+            }),
+            (None, None) => Ok(None),
+        }
+    }
+
+    /// The problem of `spec` with `primitives` built and segments labelled `labels` allowed
+    /// too.
+    fn problem(
+        &self,
+        spec: &ScenarioSpec,
+        primitives: Vec<Box<dyn Primitive>>,
+        labels: Vec<String>,
+    ) -> R<Problem> {
         let robot = self.plugin("robot", PluginKind::Robot, &spec.robot, Registry::robot)?;
         self.check_links(&*robot)?;
         // Obstacles and objects share one namespace: collision messages name them.
@@ -91,32 +243,9 @@ impl Builder<'_> {
         let tolerance = spec.goal_tolerance.unwrap_or(DEFAULT_GOAL_TOLERANCE);
         self.positive("goal_tolerance", tolerance)?;
         self.positive("resolution", spec.resolution)?;
-        self.positive("timeout", spec.timeout)?;
-        let timeout = Duration::try_from_secs_f64(spec.timeout).map_err(|_| {
-            self.invalid(
-                "timeout",
-                "a number of seconds that fits a duration",
-                spec.timeout,
-            )
-        })?;
-
-        let primitives = self.primitives(spec)?;
-        let sampler = self.plugin(
-            "sampler",
-            PluginKind::Sampler,
-            &spec.sampler,
-            Registry::sampler,
-        )?;
-        let metric = self.plugin("metric", PluginKind::Metric, &spec.metric, Registry::metric)?;
-        let planner = self.plugin(
-            "planner",
-            PluginKind::Planner,
-            &spec.planner,
-            Registry::planner,
-        )?;
-
+        let contact_kinds = self.contact_kinds(spec)?;
         let links: Vec<String> = robot.links().iter().map(|l| l.name.clone()).collect();
-        let problem = Problem::new(ProblemParts {
+        Problem::new(ProblemParts {
             name: spec.name.clone(),
             robot,
             obstacles,
@@ -124,6 +253,8 @@ impl Builder<'_> {
             supports,
             sampling_box,
             primitives,
+            contact_kinds,
+            labels,
             start: Config {
                 robot: spec.start.clone(),
                 objects: objects.starts,
@@ -135,22 +266,67 @@ impl Builder<'_> {
             },
             resolution: spec.resolution,
         })
-        .map_err(|e| self.core_error(spec, &links, e))?;
-        planner
-            .check(&problem)
-            .map_err(|message| ScenarioError::Plugin {
-                at: self.src.at("planner"),
-                kind: PluginKind::Planner,
-                name: spec.planner.kind.clone(),
-                message,
+        .map_err(|e| self.core_error(spec, &links, e))
+    }
+
+    /// The registry's contact kinds and the file's: a kind declared in both must have the
+    /// same rules.
+    fn contact_kinds(&self, spec: &ScenarioSpec) -> R<ContactKinds> {
+        let mut kinds: Vec<mopl_core::ContactKind> =
+            self.registry.contact_kinds().cloned().collect();
+        for (i, c) in spec.contacts.iter().enumerate() {
+            let path = format!("contacts[{i}]");
+            let k = c.kind();
+            k.check().map_err(|e| ScenarioError::Invalid {
+                at: self.src.at(&format!("{path}.name")),
+                expected: "a contact kind name of lowercase letters, digits and `_`".into(),
+                found: e.to_string(),
             })?;
-        Ok(Built {
-            problem,
-            sampler,
-            metric,
-            planner,
-            timeout,
+            if spec.contacts[..i].iter().any(|o| o.name == c.name) {
+                return Err(self.invalid(
+                    &format!("{path}.name"),
+                    "a contact kind not declared before",
+                    format!("`{}` twice", c.name),
+                ));
+            }
+            match kinds.iter().find(|r| r.name == k.name) {
+                Some(r) if *r == k => {}
+                Some(r) => {
+                    return Err(self.invalid(
+                        &path,
+                        format!(
+                            "the rules a registered plugin declares for `{}`: {:?}",
+                            r.name, r.object
+                        ),
+                        format!("{:?}", k.object),
+                    ));
+                }
+                None if k.name == mopl_core::contact::FREE && k.object.is_none() => {}
+                None => kinds.push(k),
+            }
+        }
+        ContactKinds::new(kinds).map_err(|e| ScenarioError::Parse {
+            at: self.src.at("contacts"),
+            message: e.to_string(),
         })
+    }
+
+    /// A planner's refusal of the task, at the part of the file it names.
+    fn task_error(&self, planner: &str, e: TaskError) -> ScenarioError {
+        let path = match &e {
+            TaskError::Part { path, .. } => path.clone(),
+            TaskError::Param(p) => match &p.param {
+                Some(param) => format!("planner.params.{param}"),
+                None => "planner.params".into(),
+            },
+            _ => "planner".into(),
+        };
+        ScenarioError::Plugin {
+            at: self.src.at(&path),
+            kind: PluginKind::Planner,
+            name: planner.to_owned(),
+            message: e.to_string(),
+        }
     }
 
     fn obstacles<'s>(

@@ -5,10 +5,11 @@ use std::collections::HashMap;
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 
+use mopl_core::{ContactKind, LinearScanBuilder};
 use mopl_planners::rmr::Roadmap;
 use mopl_planners::{
-    Mopl, MoplParams, MoplSampler, MoplSamplerParams, Ptr, PtrParams, RmrStar, RmrStarParams,
-    SummedMetric,
+    BucketIndexBuilder, Mopl, MoplParams, MoplSampler, MoplSamplerParams, Ptr, PtrParams, RmrStar,
+    RmrStarParams, SummedMetric,
 };
 use mopl_primitives::{
     Pickup, PickupParams, Push, PushParams, TransferRigid, TransferRigidParams, Transit,
@@ -23,6 +24,16 @@ use crate::registry::Registry;
 
 /// Registers every default plugin into `r`.
 pub(crate) fn register(r: &mut Registry) -> Result<(), RegistryError> {
+    r.register_contact_kind(ContactKind::push())?;
+    r.register_contact_kind(ContactKind::hold())?;
+    r.register_index("linear", |params, ctx| {
+        let () = params.parse()?;
+        Ok(Box::new(LinearScanBuilder::new(ctx.name.clone())))
+    })?;
+    r.register_index("bucketed", |params, ctx| {
+        let () = params.parse()?;
+        Ok(Box::new(BucketIndexBuilder::new(ctx.name.clone())))
+    })?;
     r.register_robot("planar_base", |params, _ctx| {
         let p: PlanarBaseParams = params.parse()?;
         let robot = PlanarBase::new(p).map_err(robot_error)?;
@@ -95,7 +106,9 @@ pub(crate) fn register(r: &mut Registry) -> Result<(), RegistryError> {
                 let roadmap = match read.get(&path) {
                     Some(r) => r.clone(),
                     None => {
-                        let r = Arc::new(crate::roadmap_file::read_roadmap(&path)?);
+                        let r = crate::roadmap_file::read_roadmap(&path)
+                            .map_err(|e| PluginError::field("roadmap", e))?;
+                        let r = Arc::new(r);
                         read.insert(path, r.clone());
                         r
                     }

@@ -4,7 +4,7 @@
 use std::fmt;
 use std::path::PathBuf;
 
-use mopl_core::CoreError;
+use mopl_core::{CoreError, ParamError};
 use thiserror::Error;
 
 use crate::registry::PluginKind;
@@ -173,39 +173,23 @@ pub enum PluginError {
 }
 
 impl PluginError {
-    /// An error about one named parameter.
+    /// An error about one named parameter (a path inside the parameters, such as
+    /// `grasp.approach`).
     pub fn field(field: impl Into<String>, message: impl Into<String>) -> Self {
         PluginError::Invalid {
             field: Some(field.into()),
             message: message.into(),
         }
     }
-
-    /// An error from a message such as `stand_off must be > 0, got -1`: when the message starts
-    /// with an identifier followed by a space, that identifier is taken as the parameter at fault
-    /// (the error then points at it if the file writes it; otherwise at the parameters).
-    pub fn from_message(message: impl Into<String>) -> Self {
-        let message = message.into();
-        let head = message
-            .trim_start_matches('`')
-            .split([' ', '`'])
-            .next()
-            .unwrap_or("");
-        let is_field = !head.is_empty()
-            && head.len() < message.len()
-            && head
-                .chars()
-                .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_');
-        PluginError::Invalid {
-            field: is_field.then(|| head.to_string()),
-            message,
-        }
-    }
 }
 
-impl From<String> for PluginError {
-    fn from(message: String) -> Self {
-        PluginError::from_message(message)
+/// A constructor's typed error: the parameter it names is where the scenario error points.
+impl From<ParamError> for PluginError {
+    fn from(e: ParamError) -> Self {
+        PluginError::Invalid {
+            field: e.param,
+            message: e.message,
+        }
     }
 }
 
@@ -227,6 +211,9 @@ pub enum RegistryError {
         /// Robot, primitive, …
         kind: PluginKind,
     },
+    /// A contact kind that cannot be registered.
+    #[error("{0}")]
+    ContactKind(#[from] mopl_core::contact::ContactKindError),
     /// No factory of that kind has that name.
     #[error("unknown {kind} kind `{name}`, expected {}{}", one_of(.known), did_you_mean(.suggestion))]
     Unknown {
@@ -246,14 +233,15 @@ mod tests {
     use super::*;
 
     #[test]
-    fn field_is_guessed_from_leading_identifier() {
-        let f = |m: &str| match PluginError::from_message(m) {
-            PluginError::Invalid { field, .. } => field,
+    fn a_param_error_names_its_parameter() {
+        let e =
+            PluginError::from(ParamError::new("approach", "approach must be ≥ 0").within("grasp"));
+        match e {
+            PluginError::Invalid { field, message } => {
+                assert_eq!(field.as_deref(), Some("grasp.approach"));
+                assert_eq!(message, "approach must be ≥ 0");
+            }
             PluginError::Params { .. } => unreachable!(),
-        };
-        assert_eq!(f("stand_off must be > 0").as_deref(), Some("stand_off"));
-        assert_eq!(f("`body` must be a finite number").as_deref(), Some("body"));
-        assert_eq!(f("The thing broke"), None);
-        assert_eq!(f("broken"), None);
+        }
     }
 }

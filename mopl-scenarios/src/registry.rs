@@ -1,10 +1,13 @@
-//! The plugin registry: for each plugin kind (robot, primitive, sampler, metric, planner) a map
-//! from the name a scenario file writes to a factory that deserializes its own parameters.
+//! The plugin registry: for each plugin kind (robot, primitive, sampler, metric, index,
+//! planner) a map from the name a scenario file writes to a factory that deserializes its own
+//! parameters, and the contact kinds plugins declare.
 //!
-//! Registration is explicit: a program starts from [`Registry::with_defaults`] (or
-//! [`Registry::empty`]) and adds its own factories; nothing registers itself before `main`.
+//! Registration is explicit: a program starts from `Registry::with_defaults` (feature
+//! `defaults`) or [`Registry::empty`] and adds its own factories and contact kinds; nothing
+//! registers itself before `main`.
 //!
 //! ```
+//! # #[cfg(feature = "defaults")] {
 //! use mopl_scenarios::{Registry, PluginError};
 //! use mopl_primitives::{Transit, TransitParams};
 //!
@@ -16,6 +19,7 @@
 //!     })
 //!     .unwrap();
 //! assert!(registry.names(mopl_scenarios::PluginKind::Primitive).contains(&"my_transit"));
+//! # }
 //! ```
 
 use std::collections::BTreeMap;
@@ -23,7 +27,7 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use mopl_core::{Metric, Planner, Primitive, Robot, Sampler};
+use mopl_core::{ContactKind, IndexBuilder, Metric, Planner, Primitive, Robot, Sampler};
 use ron::value::RawValue;
 use serde::de::DeserializeOwned;
 
@@ -41,6 +45,8 @@ pub enum PluginKind {
     Sampler,
     /// A metric on the composed space.
     Metric,
+    /// A nearest-neighbour index.
+    Index,
     /// A planner.
     Planner,
 }
@@ -52,6 +58,7 @@ impl fmt::Display for PluginKind {
             PluginKind::Primitive => "primitive",
             PluginKind::Sampler => "sampler",
             PluginKind::Metric => "metric",
+            PluginKind::Index => "index",
             PluginKind::Planner => "planner",
         })
     }
@@ -150,6 +157,8 @@ pub type PrimitiveFactory = Factory<Box<dyn Primitive>>;
 pub type SamplerFactory = Factory<Box<dyn Sampler>>;
 /// Builds a metric.
 pub type MetricFactory = Factory<Box<dyn Metric>>;
+/// Builds a nearest-neighbour index builder.
+pub type IndexFactory = Factory<Box<dyn IndexBuilder>>;
 /// Builds a planner.
 pub type PlannerFactory = Factory<Box<dyn Planner>>;
 
@@ -195,13 +204,15 @@ impl<T> Table<T> {
     }
 }
 
-/// Name → factory, one map per plugin kind.
+/// Name → factory, one map per plugin kind, and the declared contact kinds.
 pub struct Registry {
     robots: Table<Arc<dyn Robot>>,
     primitives: Table<Box<dyn Primitive>>,
     samplers: Table<Box<dyn Sampler>>,
     metrics: Table<Box<dyn Metric>>,
+    indexes: Table<Box<dyn IndexBuilder>>,
     planners: Table<Box<dyn Planner>>,
+    contact_kinds: BTreeMap<String, ContactKind>,
 }
 
 impl fmt::Debug for Registry {
@@ -211,11 +222,17 @@ impl fmt::Debug for Registry {
             .field("primitives", &self.primitives.names())
             .field("samplers", &self.samplers.names())
             .field("metrics", &self.metrics.names())
+            .field("indexes", &self.indexes.names())
             .field("planners", &self.planners.names())
+            .field(
+                "contact_kinds",
+                &self.contact_kinds.keys().collect::<Vec<_>>(),
+            )
             .finish()
     }
 }
 
+#[cfg(feature = "defaults")]
 impl Default for Registry {
     /// The same as [`Registry::with_defaults`].
     fn default() -> Self {
@@ -224,19 +241,24 @@ impl Default for Registry {
 }
 
 impl Registry {
-    /// A registry with no factories at all.
+    /// A registry with no factories and no contact kind besides `free`.
     pub fn empty() -> Self {
         Registry {
             robots: Table::new(PluginKind::Robot),
             primitives: Table::new(PluginKind::Primitive),
             samplers: Table::new(PluginKind::Sampler),
             metrics: Table::new(PluginKind::Metric),
+            indexes: Table::new(PluginKind::Index),
             planners: Table::new(PluginKind::Planner),
+            contact_kinds: BTreeMap::new(),
         }
     }
 
-    /// A registry with the plugins of the mopl crates: robot `planar_base`; primitives
-    /// `transit` and `push`; sampler `mopl`; metric `summed`; planner `mopl`.
+    /// A registry with the plugins of the mopl crates (feature `defaults`): robots
+    /// `planar_base` and `serial_chain`; primitives `transit`, `push`, `pickup` and
+    /// `transfer_rigid`; contact kinds `push` and `hold`; sampler `mopl`; metric `summed`;
+    /// indexes `linear` and `bucketed`; planners `mopl`, `rmr_star` and `ptr`.
+    #[cfg(feature = "defaults")]
     pub fn with_defaults() -> Self {
         let mut r = Registry::empty();
         crate::defaults::register(&mut r)
@@ -296,6 +318,36 @@ impl Registry {
         self.metrics.insert(name.into(), Box::new(f))
     }
 
+    /// Registers a nearest-neighbour index factory under `name`; a name already taken is an
+    /// error.
+    pub fn register_index<F>(&mut self, name: impl Into<String>, f: F) -> Result<(), RegistryError>
+    where
+        F: Fn(&Params<'_>, &FactoryCtx) -> Result<Box<dyn IndexBuilder>, PluginError>
+            + Send
+            + Sync
+            + 'static,
+    {
+        self.indexes.insert(name.into(), Box::new(f))
+    }
+
+    /// Declares a contact kind: problems built with this registry know it, and the validator
+    /// checks its rules. Its name must be new (`free` is always there).
+    pub fn register_contact_kind(&mut self, kind: ContactKind) -> Result<(), RegistryError> {
+        kind.check()?;
+        if kind.name == mopl_core::contact::FREE || self.contact_kinds.contains_key(&kind.name) {
+            return Err(RegistryError::ContactKind(
+                mopl_core::contact::ContactKindError::Duplicate { name: kind.name },
+            ));
+        }
+        self.contact_kinds.insert(kind.name.clone(), kind);
+        Ok(())
+    }
+
+    /// The declared contact kinds (besides `free`), sorted by name.
+    pub fn contact_kinds(&self) -> impl Iterator<Item = &ContactKind> {
+        self.contact_kinds.values()
+    }
+
     /// Registers a planner factory under `name`; a name already taken is an error.
     pub fn register_planner<F>(
         &mut self,
@@ -331,6 +383,11 @@ impl Registry {
         self.metrics.get(name)
     }
 
+    /// The index factory named `name`; unknown names list the known ones.
+    pub fn index(&self, name: &str) -> Result<&IndexFactory, RegistryError> {
+        self.indexes.get(name)
+    }
+
     /// The planner factory named `name`; unknown names list the known ones.
     pub fn planner(&self, name: &str) -> Result<&PlannerFactory, RegistryError> {
         self.planners.get(name)
@@ -343,6 +400,7 @@ impl Registry {
             PluginKind::Primitive => self.primitives.names(),
             PluginKind::Sampler => self.samplers.names(),
             PluginKind::Metric => self.metrics.names(),
+            PluginKind::Index => self.indexes.names(),
             PluginKind::Planner => self.planners.names(),
         }
     }
@@ -352,6 +410,7 @@ impl Registry {
 mod tests {
     use super::*;
 
+    #[cfg(feature = "defaults")]
     #[test]
     fn defaults_are_registered() {
         let r = Registry::with_defaults();
@@ -363,9 +422,26 @@ mod tests {
         assert_eq!(r.names(PluginKind::Sampler), ["mopl"]);
         assert_eq!(r.names(PluginKind::Metric), ["summed"]);
         assert_eq!(r.names(PluginKind::Planner), ["mopl", "ptr", "rmr_star"]);
+        assert_eq!(r.names(PluginKind::Index), ["bucketed", "linear"]);
+        let kinds: Vec<&str> = r.contact_kinds().map(|k| k.name.as_str()).collect();
+        assert_eq!(kinds, ["hold", "push"]);
         assert!(Registry::empty().names(PluginKind::Robot).is_empty());
     }
 
+    #[test]
+    fn contact_kinds_are_declared_once() {
+        let mut r = Registry::empty();
+        r.register_contact_kind(ContactKind::push()).unwrap();
+        assert!(r.register_contact_kind(ContactKind::push()).is_err());
+        assert!(r.register_contact_kind(ContactKind::free()).is_err());
+        let bad = ContactKind {
+            name: "No Good".into(),
+            ..ContactKind::hold()
+        };
+        assert!(r.register_contact_kind(bad).is_err());
+    }
+
+    #[cfg(feature = "defaults")]
     #[test]
     fn unknown_names_list_known_ones() {
         let r = Registry::with_defaults();
@@ -393,10 +469,9 @@ mod tests {
             e => panic!("{e}"),
         }
         assert!(Params::none().parse::<P>().is_err());
-        assert!(
-            Params::none()
-                .parse::<mopl_primitives::TransitParams>()
-                .is_ok()
-        );
+        #[derive(Debug, serde::Deserialize)]
+        #[serde(deny_unknown_fields)]
+        struct Empty {}
+        assert!(Params::none().parse::<Empty>().is_ok());
     }
 }

@@ -41,14 +41,22 @@ pub struct ScenarioSpec<'a> {
     /// Largest coordinate change between two collision checks along a motion.
     pub resolution: f64,
     /// The primitives the robot may apply, in order.
-    #[serde(borrow)]
+    #[serde(borrow, default)]
     pub primitives: Vec<PluginSpec<'a>>,
-    /// The sampler.
-    #[serde(borrow)]
-    pub sampler: PluginSpec<'a>,
-    /// The metric.
-    #[serde(borrow)]
-    pub metric: PluginSpec<'a>,
+    /// Contact kinds declared in the file, besides those the registry's plugins declare: the
+    /// rules the validator checks segments of each kind by.
+    #[serde(default)]
+    pub contacts: Vec<ContactKindSpec>,
+    /// The sampler, for planners that draw samples (MOPL); left out for others.
+    #[serde(borrow, default)]
+    pub sampler: Option<PluginSpec<'a>>,
+    /// The metric, for planners that measure distances (MOPL); left out for others.
+    #[serde(borrow, default)]
+    pub metric: Option<PluginSpec<'a>>,
+    /// The nearest-neighbour index, for planners that search neighbours (MOPL); the planner's
+    /// own choice when left out.
+    #[serde(borrow, default)]
+    pub index: Option<PluginSpec<'a>>,
     /// The planner.
     #[serde(borrow)]
     pub planner: PluginSpec<'a>,
@@ -74,6 +82,110 @@ impl PluginSpec<'_> {
     /// The instance name: `name`, else `kind`.
     pub fn instance_name(&self) -> &str {
         self.name.as_deref().unwrap_or(&self.kind)
+    }
+}
+
+/// A contact kind written in the file: `(name: "tow", object: (motion: Slides(straight: true),
+/// touch: (when: Throughout, side: Ahead)))`. The validator checks segments of the kind by
+/// these rules (see `mopl_core::contact`).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, rename = "ContactKind")]
+pub struct ContactKindSpec {
+    /// Its name, as segments and plan files give it.
+    pub name: String,
+    /// The rules for the object in contact; none for a kind that touches nothing.
+    #[serde(default)]
+    pub object: Option<ObjectRulesSpec>,
+}
+
+/// The rules for the object of a contact kind.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, rename = "ObjectRules")]
+pub struct ObjectRulesSpec {
+    /// `Still`, `Slides(straight: bool)` or `Attached(round_twist: bool)`.
+    pub motion: MotionSpec,
+    /// `(when: Throughout | AtStart, side: Behind | Ahead | Any)`; no touch rule when left out.
+    #[serde(default)]
+    pub touch: Option<TouchSpec>,
+}
+
+/// How the object in contact may move.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, rename = "Motion")]
+pub enum MotionSpec {
+    /// It does not move.
+    Still,
+    /// It slides on one support in its plane; with `straight`, along one line, never back.
+    Slides {
+        /// Along one straight line per segment.
+        straight: bool,
+    },
+    /// It is fixed in the tool frame; with `round_twist` a round object may turn about its axis.
+    Attached {
+        /// A round object may twist in the hand.
+        round_twist: bool,
+    },
+}
+
+/// The tool touches the object.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, rename = "Touch")]
+pub struct TouchSpec {
+    /// `Throughout` or `AtStart`.
+    pub when: WhenSpec,
+    /// `Behind`, `Ahead` or `Any` (the default).
+    #[serde(default)]
+    pub side: SideSpec,
+}
+
+/// When the tool must touch the object.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(rename = "When")]
+pub enum WhenSpec {
+    /// At every check point.
+    Throughout,
+    /// At the segment's start.
+    AtStart,
+}
+
+/// Where the tool must be along the object's motion.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Deserialize)]
+#[serde(rename = "Side")]
+pub enum SideSpec {
+    /// Behind its centre.
+    Behind,
+    /// Ahead of its centre.
+    Ahead,
+    /// Anywhere.
+    #[default]
+    Any,
+}
+
+impl ContactKindSpec {
+    /// The core's declaration.
+    pub fn kind(&self) -> mopl_core::ContactKind {
+        use mopl_core::contact::{Motion, ObjectRules, Side, Touch, When};
+        mopl_core::ContactKind {
+            name: self.name.clone(),
+            object: self.object.map(|o| ObjectRules {
+                motion: match o.motion {
+                    MotionSpec::Still => Motion::Still,
+                    MotionSpec::Slides { straight } => Motion::Slides { straight },
+                    MotionSpec::Attached { round_twist } => Motion::Attached { round_twist },
+                },
+                touch: o.touch.map(|t| Touch {
+                    when: match t.when {
+                        WhenSpec::Throughout => When::Throughout,
+                        WhenSpec::AtStart => When::AtStart,
+                    },
+                    side: match t.side {
+                        SideSpec::Behind => Side::Behind,
+                        SideSpec::Ahead => Side::Ahead,
+                        SideSpec::Any => Side::Any,
+                    },
+                }),
+            }),
+        }
     }
 }
 
@@ -253,6 +365,21 @@ mod tests {
             matches!(e.code, ron::Error::NoSuchStructField { .. }),
             "{e}"
         );
+    }
+
+    #[test]
+    fn contact_kinds_read_as_written() {
+        let text = "(name: \"tow\", object: (motion: Slides(straight: true), touch: (when: \
+                    Throughout, side: Ahead)))";
+        let k: ContactKindSpec = crate::load::ron_options().from_str(text).unwrap();
+        let mut tow = mopl_core::ContactKind::push();
+        tow.name = "tow".into();
+        tow.object.as_mut().unwrap().touch.as_mut().unwrap().side = mopl_core::Side::Ahead;
+        assert_eq!(k.kind(), tow);
+        let hold: ContactKindSpec = crate::load::ron_options()
+            .from_str("(name: \"hold\", object: (motion: Attached(round_twist: true), touch: (when: AtStart)))")
+            .unwrap();
+        assert_eq!(hold.kind(), mopl_core::ContactKind::hold());
     }
 
     #[test]

@@ -66,10 +66,16 @@ fn unknown_primitive_kind_names_the_place_and_suggests() {
          `pickup`, `push`, `transfer_rigid` or `transit` (did you mean `push`?)"
     );
     assert_bad_input(&mopl(&["plan", &p]), &expected);
-    // bench and validate load the scenario the same way, before doing anything else.
+    // bench loads the scenario the same way, before doing anything else.
     assert_bad_input(&mopl(&["bench", &p, "--runs", "1"]), &expected);
+    // validate builds only the problem, which needs no primitive plugin (segments are judged
+    // by their contact kinds): it goes on to the plan, here missing.
     let plan = tmp.0.join("no-plan.json");
-    assert_bad_input(&mopl(&["validate", &p, plan.to_str().unwrap()]), &expected);
+    let missing = format!(
+        "{}: cannot read the plan: No such file or directory (os error 2)",
+        plan.display()
+    );
+    assert_bad_input(&mopl(&["validate", &p, plan.to_str().unwrap()]), &missing);
 }
 
 #[test]

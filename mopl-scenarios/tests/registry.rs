@@ -86,7 +86,7 @@ fn duplicate_registration_is_an_error() {
         Err(RegistryError::EmptyName { .. })
     ));
     // The same name under another kind is fine.
-    r.register_robot("push", |_, _| Err(PluginError::from_message("never built")))
+    r.register_robot("push", |_, _| Err(PluginError::field("x", "never built")))
         .unwrap();
 }
 

@@ -4,7 +4,7 @@
 
 use std::time::{Duration, Instant};
 
-use mopl_core::{OutcomeKind, PlanContext, Termination};
+use mopl_core::{OutcomeKind, Termination};
 use mopl_scenarios::{Registry, load};
 
 const ENCLOSED: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/enclosed_goal.ron");
@@ -17,17 +17,14 @@ fn an_unsolvable_scenario_ends_at_the_time_limit_within_50_ms() {
     let limit = Duration::from_millis(300);
     for seed in 1..=3 {
         let started = Instant::now();
-        let outcome = built.planner.plan(&PlanContext {
-            problem: &built.problem,
-            sampler: &*built.sampler,
-            metric: &*built.metric,
-            termination: Termination {
+        let outcome = built.plan(
+            Termination {
                 time_limit: Some(limit),
                 max_iterations: None,
                 max_vertices: None,
             },
             seed,
-        });
+        );
         let took = started.elapsed();
         assert_eq!(outcome.kind, OutcomeKind::TimedOut, "seed {seed}");
         assert!(outcome.trajectory.is_none());

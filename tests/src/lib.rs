@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-use mopl_core::{Outcome, PlanContext, Termination, Trajectory};
+use mopl_core::{Outcome, Termination, Trajectory};
 use mopl_scenarios::{Built, Registry};
 
 /// Per-run time budget. Generous on purpose: the seeds the tests use solve in well under a
@@ -31,17 +31,14 @@ pub fn build_str(text: &str, origin: &str) -> Built {
 
 /// One planning run of `built` with `seed` under [`TIME_LIMIT`].
 pub fn run(built: &Built, seed: u64) -> Outcome {
-    built.planner.plan(&PlanContext {
-        problem: &built.problem,
-        sampler: &*built.sampler,
-        metric: &*built.metric,
-        termination: Termination {
+    built.plan(
+        Termination {
             time_limit: Some(TIME_LIMIT),
             max_iterations: None,
             max_vertices: Some(MAX_VERTICES),
         },
         seed,
-    })
+    )
 }
 
 /// The plan of a run that must solve; panics with the outcome otherwise.

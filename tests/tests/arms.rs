@@ -10,7 +10,7 @@ fn kuka_table_solves_and_validates_for_several_seeds() {
     let b = build("kuka_table");
     for seed in 1..=3 {
         let plan = solved_valid(&b, seed, &format!("kuka_table seed {seed}"));
-        let (_, _, transfers) = plan.primitive_counts();
+        let transfers = plan.contact_counts(&b.problem.contact_kinds)["hold"];
         assert!(
             transfers >= 3,
             "seed {seed}: each cylinder changes tables in the hand"
@@ -29,10 +29,10 @@ fn kuka_cabinet_solves_and_validates_for_several_seeds() {
                 .segments
                 .iter()
                 .rev()
-                .find(|s| s.contact.object() == Some(object))
+                .find(|s| s.contact.object == Some(object))
                 .expect("every cylinder moves");
             assert!(
-                matches!(last.contact, Contact::Push { .. }),
+                b.problem.contact_name(&last.contact) == "push",
                 "seed {seed}: cylinder {object} ends in the cabinet by {}",
                 last.primitive
             );
@@ -56,14 +56,14 @@ fn an_arm_push_leaves_the_way_it_came() {
     let k = prop
         .segments
         .iter()
-        .position(|s| matches!(s.contact, Contact::Push { object: 2 }))
+        .position(|s| Some(s.contact) == p.contact("push", 2))
         .expect("the third cylinder is pushed");
     let pushed = prop.segments[k].end();
     assert!(pushed.objects[2].approx_eq(&towards.objects[2], 1e-9));
     let [retreat] = &prop.segments[k + 1..] else {
         panic!("one retreat follows the push");
     };
-    assert_eq!(retreat.contact, Contact::Free);
+    assert_eq!(retreat.contact, Contact::FREE);
     assert_eq!(retreat.primitive, "push_exterior");
     // The scenario approaches from 5 cm behind the push; the hand leaves 5 cm back along it.
     let (t0, t1) = (

@@ -74,7 +74,7 @@ fn with_detour(plan: &Trajectory, points: &[(f64, f64)]) -> Trajectory {
     let last = p.segments.last_mut().expect("a plan has segments");
     assert_eq!(
         last.contact,
-        Contact::Free,
+        Contact::FREE,
         "precondition: the plan ends with the robot driving to the centre"
     );
     let end = last.end().clone();
@@ -99,7 +99,7 @@ fn the_untouched_plan_is_accepted() {
     // The mutations below need at least one transit with a later waypoint, a push and a
     // middle segment.
     assert!(plan.segments.len() >= 3, "{} segments", plan.segments.len());
-    assert!(plan.primitive_counts().1 >= 1);
+    assert!(plan.contact_counts(&problem().contact_kinds)["push"] >= 1);
 }
 
 #[test]
@@ -159,8 +159,8 @@ fn object_teleporting_during_a_transit_is_rejected() {
         .segments
         .iter()
         .enumerate()
-        .find(|(_, s)| s.contact == Contact::Free && s.waypoints.len() >= 3)
-        .or_else(|| (plan.segments.iter().enumerate()).find(|(_, s)| s.contact == Contact::Free))
+        .find(|(_, s)| s.contact.is_free() && s.waypoints.len() >= 3)
+        .or_else(|| (plan.segments.iter().enumerate()).find(|(_, s)| s.contact.is_free()))
         .expect("the plan has a transit");
     let k = seg.waypoints.len() - 1;
     // The package furthest from the robot where the changed piece begins, jumped 1 m towards
@@ -215,7 +215,14 @@ fn skipped_segment_is_a_discontinuity() {
         gap > 0.05,
         "precondition: the removed segment moves something"
     );
-    assert_eq!(v.kind, ViolationKind::Discontinuity { gap }, "{v}");
+    assert_eq!(
+        v.kind,
+        ViolationKind::Discontinuity {
+            gap,
+            after: Some(i - 1)
+        },
+        "{v}"
+    );
     assert!(
         v.to_string()
             .contains(&format!("where segment {} ended", i - 1)),
@@ -231,11 +238,9 @@ fn pushed_object_leaving_its_line_is_rejected() {
         .segments
         .iter()
         .enumerate()
-        .find(|(_, s)| matches!(s.contact, Contact::Push { .. }))
+        .find(|(_, s)| problem.contact_name(&s.contact) == "push")
         .expect("the plan has a push");
-    let Contact::Push { object } = seg.contact else {
-        unreachable!()
-    };
+    let object = seg.contact.object.expect("a push has its object");
     let (a, b) = (seg.start().objects[object], seg.end().objects[object]);
     let len = (b.x - a.x).hypot(b.y - a.y);
     assert!(len > 0.01, "precondition: the push moves its object");
@@ -259,12 +264,14 @@ fn pushed_object_leaving_its_line_is_rejected() {
     assert_eq!(v.segment, si, "{v}");
     let name = &problem.objects[object].name;
     match &v.kind {
-        ViolationKind::PushOffLine { object, deviation } => {
+        ViolationKind::OffLine {
+            object, deviation, ..
+        } => {
             assert_eq!(object, name, "{v}");
             let tol = ValidationOptions::default().line_tolerance;
             assert!(*deviation > tol && *deviation <= 0.03, "{v}");
         }
-        _ => panic!("expected PushOffLine of `{name}`, got: {v}"),
+        _ => panic!("expected OffLine of `{name}`, got: {v}"),
     }
     assert!(v.t > 0.0 && v.t <= 1.0 / (m - 1) as f64, "{v}");
 }

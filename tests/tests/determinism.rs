@@ -10,18 +10,22 @@ use mopl_tests::{build, run, solved};
 const CASES: [(&str, u64); 2] = [("mobile_blocked", 17), ("mobile_blocked_3", 16)];
 
 /// The figures of a run that do not depend on the clock.
-fn counts(s: &PlanStats) -> [u64; 9] {
-    [
-        s.iterations,
-        s.vertices,
-        s.edges,
-        s.collision_checks,
-        s.collision_checks_free,
-        s.path_vertices,
-        s.transits,
-        s.pushes,
-        s.transfers,
-    ]
+fn counts(s: &PlanStats) -> ([u64; 6], Vec<(String, u64)>) {
+    (
+        [
+            s.iterations,
+            s.vertices,
+            s.edges,
+            s.collision_checks,
+            s.collision_checks_free,
+            s.path_vertices,
+        ],
+        s.contacts
+            .iter()
+            .chain(&s.primitives)
+            .map(|(k, v)| (k.clone(), *v))
+            .collect(),
+    )
 }
 
 fn assert_same_run(a: &Outcome, b: &Outcome, what: &str) {
@@ -72,8 +76,8 @@ fn another_seed_gives_another_search() {
     let a = run(&built, seed);
     let b = run(&built, seed + 1);
     assert_ne!(
-        counts(&a.stats)[..5],
-        counts(&b.stats)[..5],
+        counts(&a.stats).0[..5],
+        counts(&b.stats).0[..5],
         "seeds {seed} and {} searched identically: is the seed used?",
         seed + 1
     );

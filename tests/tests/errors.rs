@@ -121,19 +121,19 @@ fn unknown_planner_parameter_suggests_the_nearest() {
 }
 
 #[test]
-fn unknown_enum_variant_in_the_planner_parameters() {
-    let text = edited("extend_step: 0.35", "extend_step: 0.35, nn: Bucket");
+fn unknown_enum_variant_in_the_metric_parameters() {
+    let text = edited("approach: FromPrimitives", "approach: Behnd(0.41)");
     let e = error(&text);
     assert!(matches!(e, ScenarioError::UnknownVariant { .. }), "{e}");
     let m = message(&e);
     assert!(
         m.starts_with(&format!(
-            "{}: planner.params.nn: unknown variant `Bucket`",
-            pos(&text, "Bucket")
+            "{}: metric.params.approach: unknown variant `Behnd`",
+            pos(&text, "Behnd")
         )),
         "{m}"
     );
-    assert!(m.ends_with("(did you mean `Bucketed`?)"), "{m}");
+    assert!(m.ends_with("(did you mean `Behind`?)"), "{m}");
 }
 
 #[test]

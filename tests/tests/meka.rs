@@ -4,7 +4,7 @@
 //! solved and validated for a few seeds, pushing with the palm and the back of the hand.
 
 use mopl_core::collision::{CheckScope, CollisionWorld};
-use mopl_core::{Contact, Iso3, ObjectPose, Rng, Robot, Vec3};
+use mopl_core::{Iso3, ObjectPose, Rng, Robot, Vec3};
 use mopl_robots::serial::MEKA_TORSO_ARM_URDF;
 use mopl_robots::{SerialChain, SerialChainParams};
 use mopl_tests::{build, solved_valid};
@@ -120,7 +120,8 @@ fn the_task_grasps_every_bottle_that_must_change_strips() {
     for (objects, i) in &cases {
         let (objects, i) = (objects.as_slice(), *i);
         let o = objects[i];
-        let allowed = CollisionWorld::allowed_pairs(&*p.robot, &Contact::Hold { object: i });
+        let hold = p.contact("hold", i).expect("a held contact");
+        let allowed = CollisionWorld::allowed_pairs(&*p.robot, &hold);
         let free = (0..30).any(|_| {
             ik.solve(&grasp.goal(&o), &p.start.robot, &mut rng)
                 .is_some_and(|q| {
@@ -150,7 +151,7 @@ fn meka_cleanup_solves_and_validates_for_several_seeds() {
     let mut pushed_with = std::collections::BTreeSet::new();
     for seed in SEEDS {
         let plan = solved_valid(&b, seed, &format!("meka_cleanup seed {seed}"));
-        let (_, _, transfers) = plan.primitive_counts();
+        let transfers = plan.contact_counts(&b.problem.contact_kinds)["hold"];
         assert!(
             transfers >= 2,
             "seed {seed}: both bottles on the upper strip come down in the hand"
@@ -158,7 +159,7 @@ fn meka_cleanup_solves_and_validates_for_several_seeds() {
         pushed_with.extend(
             plan.segments
                 .iter()
-                .filter(|s| matches!(s.contact, Contact::Push { .. }))
+                .filter(|s| b.problem.contact_name(&s.contact) == "push")
                 .map(|s| s.primitive.clone()),
         );
     }

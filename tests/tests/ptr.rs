@@ -30,7 +30,8 @@ fn ptr_solves_single_grasp_and_regrasp_tasks_with_valid_costed_plans() {
             .unwrap_or_else(|v| panic!("{what}: {v}"));
         let cost = outcome.stats.cost.expect("PTR claims a cost");
         check_cost(&plan, 3.0, cost).unwrap_or_else(|e| panic!("{what}: {e}"));
-        assert!(plan.primitive_counts().2 >= min_transfers, "{what}");
+        let holds = plan.contact_counts(&b.problem.contact_kinds)["hold"];
+        assert!(holds >= min_transfers, "{what}");
         // Segments are labelled with the planner's name.
         assert!(plan.segments.iter().all(|s| s.primitive == "ptr"), "{what}");
     }
@@ -75,10 +76,16 @@ fn bad_ptr_parameters_are_clear_scenario_errors() {
             .to_string()
     };
     for (params, says) in [
-        ("step: 0.0", "step must be > 0"),
+        (
+            "step: 0.0",
+            "planner.params.step: planner `ptr`: step must be a finite number > 0",
+        ),
         ("batch: 0", "batch must be at least 1"),
         ("goal_bias: 1.5", "goal_bias must be in [0, 1]"),
-        ("transition_cost: -1.0", "transition_cost must be > 0"),
+        (
+            "transition_cost: -1.0",
+            "transition_cost must be a finite number > 0",
+        ),
         (r#"placements: ["shelf"]"#, "no support `shelf`"),
         ("n: 25", "unknown field"),
     ] {
@@ -90,17 +97,14 @@ fn bad_ptr_parameters_are_clear_scenario_errors() {
 #[test]
 fn ptr_stops_at_the_vertex_cap() {
     let b = task(2, "");
-    let outcome = b.planner.plan(&mopl_core::PlanContext {
-        problem: &b.problem,
-        sampler: &*b.sampler,
-        metric: &*b.metric,
-        termination: mopl_core::Termination {
+    let outcome = b.plan(
+        mopl_core::Termination {
             time_limit: Some(std::time::Duration::from_secs(60)),
             max_iterations: None,
             max_vertices: Some(200),
         },
-        seed: 1,
-    });
+        1,
+    );
     assert_eq!(outcome.kind, mopl_core::OutcomeKind::VertexLimit);
     assert!(outcome.trajectory.is_none());
     assert!(outcome.stats.vertices >= 200 && outcome.stats.collision_checks > 0);

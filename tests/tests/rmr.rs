@@ -6,7 +6,7 @@
 use mopl_core::collision::CheckScope;
 use mopl_core::cost::check_cost;
 use mopl_core::validate::{ValidationOptions, ViolationKind, validate_motion};
-use mopl_core::{Iso3, PrimitiveKind, Rng, Segment, Vec3};
+use mopl_core::{Iso3, Rng, Segment, Vec3};
 use mopl_planners::rmr::contact::HOLD_TOLERANCE;
 use mopl_planners::rmr::{ContactState, RmrStar, RmrStarParams, Sizes};
 use mopl_scenarios::Built;
@@ -70,6 +70,7 @@ fn placements_rest_face_down_on_their_support_and_grasps_fit_the_gripper() {
                 held += 1;
                 // The cube's extent across the fingers (the tool's y axis) fits the opening
                 // less the margins, and the grasp centre lies inside the cube.
+                let grasp = grasp.0;
                 let y = grasp.rotation.inverse() * Vec3::y();
                 let width = 2.0 * 0.03 * (y.x.abs() + y.y.abs() + y.z.abs());
                 assert!(width <= 0.08 - 2.0 * 0.005 + 1e-12, "width {width}");
@@ -236,10 +237,6 @@ fn lazy_checking_removes_only_colliding_edges_and_keeps_a_valid_path() {
     // Every edge the search dropped collides, as the independent validator sees it, or grazes.
     for e in &found.removed {
         let contact = contacts.contact(&e.contact);
-        let kind = match contact {
-            mopl_core::Contact::Free => PrimitiveKind::Transit,
-            _ => PrimitiveKind::Transfer,
-        };
         // The motion as the planner checked it: a held object follows the hand, so its
         // motion is cut into pieces half a resolution long.
         let pieces = if e.contact.is_placed() {
@@ -264,9 +261,9 @@ fn lazy_checking_removes_only_colliding_edges_and_keeps_a_valid_path() {
                 contacts.config(p, &e.contact, &q)
             })
             .collect();
+        // Labelled as the planner labels its motions.
         let seg = Segment {
-            primitive: "edge".into(),
-            kind,
+            primitive: "rmr_star".into(),
             contact,
             waypoints,
         };
@@ -420,8 +417,9 @@ fn single_grasp_and_regrasp_tasks_are_solved_validated_and_costed() {
         let cost = outcome.stats.cost.expect("RMR* claims a cost");
         check_cost(&plan, 3.0, cost).unwrap_or_else(|e| panic!("{what}: {e}"));
         // At least as many as the task needs (more when the roadmap has no cheaper way).
-        assert!(plan.primitive_counts().2 >= transfers, "{what}");
-        assert!(outcome.stats.roadmap_s > 0.0 && outcome.stats.query_s > 0.0);
+        let holds = plan.contact_counts(&b.problem.contact_kinds)["hold"];
+        assert!(holds >= transfers, "{what}");
+        assert!(outcome.stats.extra("roadmap_s") > 0.0 && outcome.stats.extra("query_s") > 0.0);
     }
 }
 
@@ -543,9 +541,8 @@ fn the_shared_roadmap_keeps_the_edges_free_without_the_object_and_only_those() {
     });
     let p = &b.problem;
     let transit = |i: usize, j: usize| Segment {
-        primitive: "edge".into(),
-        kind: PrimitiveKind::Transit,
-        contact: mopl_core::Contact::Free,
+        primitive: "rmr_star".into(),
+        contact: mopl_core::Contact::FREE,
         waypoints: [i, j]
             .iter()
             .map(|&n| mopl_core::Config {
@@ -618,7 +615,7 @@ fn a_roadmap_that_does_not_fit_together_is_refused_not_a_panic() {
     for (says, corrupt) in corruptions {
         let mut r = roadmap.clone();
         corrupt(&mut r);
-        let e = accepts(&r).expect_err("refused");
+        let e = accepts(&r).expect_err("refused").to_string();
         assert!(e.contains("not whole") && e.contains(says), "{says}: {e}");
     }
 }

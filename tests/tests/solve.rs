@@ -37,7 +37,9 @@ fn solve_and_check(scenario: &str, seed: u64) {
     }
     // package3 must be pushed to its goal, so at least one push.
     assert!(
-        plan.primitive_counts().1 >= 1,
+        plan.contact_counts(&problem.contact_kinds)
+            .get("push")
+            .is_some_and(|&n| n >= 1),
         "{what}: no push in the plan"
     );
 
@@ -50,16 +52,20 @@ fn check_stats(outcome: &Outcome, problem: &Problem, what: &str) {
     let s = &outcome.stats;
     let t = outcome.trajectory.as_ref().expect("a solved outcome");
     let path_vertices = t.vertex_count() as u64;
-    let (transits, pushes, transfers) = t.primitive_counts();
     let length = t.tool_length(&*problem.robot, problem.resolution);
     assert_eq!(s.path_vertices, path_vertices, "{what}: path vertices");
     assert_eq!(
-        (s.transits, s.pushes, s.transfers),
-        (transits as u64, pushes as u64, transfers as u64),
-        "{what}: segment counts"
+        s.contacts,
+        t.contact_counts(&problem.contact_kinds),
+        "{what}: contact counts"
+    );
+    assert_eq!(
+        s.primitives,
+        t.primitive_counts(),
+        "{what}: primitive counts"
     );
     // This robot only pushes.
-    assert_eq!(s.transfers, 0, "{what}");
+    assert_eq!(s.contact_count("hold"), 0, "{what}");
     assert!(
         (s.path_length_m - length).abs() <= 1e-9 * length.max(1.0),
         "{what}: path length {} vs {length} recomputed",
@@ -83,7 +89,7 @@ fn check_stats(outcome: &Outcome, problem: &Problem, what: &str) {
 
     // Times are finite and non-negative; the split does not double count, so its parts add
     // up to no more than the total (a little slack for the clock reads between the parts).
-    let split = [s.sampling_s, s.nn_s, s.propagate_s, s.connect_s];
+    let split = ["sampling_s", "nn_s", "propagate_s", "connect_s"].map(|k| s.extra(k));
     for t in split.iter().chain([&s.total_s, &s.ik_s]) {
         assert!(t.is_finite() && *t >= 0.0, "{what}: {s:?}");
     }

@@ -101,8 +101,7 @@ impl Primitive for Sidestep {
         Propagation {
             segments: vec![Segment {
                 primitive: self.name.clone(),
-                kind: PrimitiveKind::Transit,
-                contact: Contact::Free,
+                contact: Contact::FREE,
                 waypoints,
             }],
             reached: true,

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use mopl_core::validate::{ValidationOptions, validate};
-use mopl_core::{Outcome, PlanContext, Primitive, PropagateCtx, Rng, Termination, Trajectory};
+use mopl_core::{Outcome, Primitive, PropagateCtx, Rng, Termination, Trajectory};
 use mopl_scenarios::{Built, Registry, ScenarioError, load_path, load_str};
 use mopl_sidestep::{LegOrder, Sidestep, SidestepParams};
 use rand::SeedableRng;
@@ -27,14 +27,11 @@ fn build() -> Built {
 }
 
 fn plan(built: &Built, seed: u64) -> Outcome {
-    built.planner.plan(&PlanContext {
-        problem: &built.problem,
-        sampler: &*built.sampler,
-        metric: &*built.metric,
+    built.plan(
         // Far above what the maze needs (milliseconds); the cap only stops a broken run.
-        termination: Termination::time(Duration::from_secs(30)),
+        Termination::time(Duration::from_secs(30)),
         seed,
-    })
+    )
 }
 
 /// Number of joints that change along the piece from `a` to `b`.

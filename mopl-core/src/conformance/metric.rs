@@ -4,7 +4,7 @@
 use super::*;
 
 /// Checks the metric's contract on `cases` vertices (samples completed with the problem's
-/// start), each against a sample for either direction: the distance is finite and ≥ 0; a
+/// start), each against a sample, for motions from and to the vertex: the distance is finite and ≥ 0; a
 /// vertex is at distance 0 from itself and from every sample that agrees with it where the
 /// sample is defined (undefined subspaces take the vertex's value); `group_lower_bound` over
 /// the vertex's object poses is at most its distance, for a box holding its tool alone and
@@ -22,7 +22,8 @@ pub fn check_metric(
 ) -> Result<(), String> {
     let name = metric.name();
     let fail = |law: String| Err(format!("metric `{name}`: {law}"));
-    let beta = metric.tool_lower_bound_factor();
+    let bounds = metric.bounds();
+    let beta = bounds.map_or(0.0, |b| b.tool_lower_bound_factor());
     if !(beta.is_finite() && beta >= 0.0) {
         return fail(format!("tool_lower_bound_factor() = {beta}"));
     }
@@ -37,15 +38,15 @@ pub fn check_metric(
         )
     };
     for _ in 0..cases {
-        let dir = direction(rng);
-        let v = sampler.sample(problem, dir, rng).complete(&problem.start);
+        let dir = order(rng);
+        let v = sample_for(sampler, problem, root(rng), rng).complete(&problem.start);
         let tv = tool_of(problem, &v);
         let itself = query(problem, Sample::full(&v), dir);
         let d = distance(&v, &itself);
         if d != 0.0 {
             return fail(format!("ρ(v, v) = {d:e}, not 0, for v = {v:?} ({dir:?})"));
         }
-        let q = query(problem, sampler.sample(problem, dir, rng), dir);
+        let q = query(problem, sample_for(sampler, problem, root(rng), rng), dir);
         let d = distance(&v, &q);
         if !(d.is_finite() && d >= 0.0) {
             return fail(format!("ρ(v, q) = {d} for v = {v:?}, q = {q:?}"));
@@ -60,7 +61,10 @@ pub fn check_metric(
         }
         let t = tv.translation.vector;
         let alone = ToolBox::point([t.x, t.y, t.z]);
-        let lb = metric.group_lower_bound(&v.objects, &alone, &q);
+        let group_bound = |objects: &[ObjectPose], tools: &ToolBox| {
+            bounds.map_or(0.0, |b| b.group_lower_bound(objects, tools, &q))
+        };
+        let lb = group_bound(&v.objects, &alone);
         if !at_most(lb, d) {
             return fail(format!(
                 "group_lower_bound = {lb} exceeds ρ(v, q) = {d} for v = {v:?} alone in its \
@@ -80,7 +84,7 @@ pub fn check_metric(
             let t = tool_of(problem, w).translation.vector;
             tools.include([t.x, t.y, t.z]);
         }
-        let lb = metric.group_lower_bound(&v.objects, &tools, &q);
+        let lb = group_bound(&v.objects, &tools);
         for w in &group {
             let d = distance(w, &q);
             if !at_most(lb, d) {

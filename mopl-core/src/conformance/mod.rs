@@ -1,6 +1,9 @@
-//! The conformance kit (feature `testing`): the laws every robot, sampler, metric, primitive and
-//! planner must obey, checked on a built problem, so that one test can run every registered
+//! The conformance kit: the laws every robot, sampler, metric, primitive, nearest-neighbour index
+//! and planner must obey, checked on a built problem, so that one test can run every registered
 //! plugin through them and a new plugin is covered without a test of its own.
+//!
+//! It is always compiled (no feature to enable), so a third-party crate that takes it from its
+//! tests builds mopl-core once, not a second time with other features.
 //!
 //! Each check takes the plugin as a trait object, the problem it was built for and a generator,
 //! and returns the first violated law, with the offending values, as `Err(String)`. A violation
@@ -12,15 +15,15 @@ use std::time::Duration;
 
 use rand::RngExt;
 
-use crate::metric::{Direction, Metric, Query, ToolBox, VertexView};
+use crate::metric::{Metric, Order, Query, ToolBox, VertexView};
+use crate::nn::{IndexBuilder, LinearScan, NearestIndex};
 use crate::planner::{PlanContext, Planner};
 use crate::primitive::{Primitive, PrimitiveKind, PropagateCtx, Propagation};
 use crate::problem::Problem;
 use crate::robot::{IkGoal, Orientation, Robot};
-use crate::sampler::Sampler;
+use crate::sampler::{Sampler, TreeRoot, sample_for};
 use crate::space::{Config, ObjectPose, Sample};
 use crate::termination::Termination;
-use crate::trajectory::Contact;
 use crate::validate::{ValidationOptions, validate, validate_motion};
 use crate::{Iso3, Point3, Rng, Vec3};
 
@@ -89,25 +92,94 @@ fn tool_of(problem: &Problem, c: &Config) -> Iso3 {
     problem.robot.tool_pose(&c.robot)
 }
 
-/// The query a tree would make for sample `s`: the tool pose of its robot part when defined.
-fn query(problem: &Problem, s: Sample, direction: Direction) -> Query {
+/// The query a planner would make for sample `s`: the tool pose of its robot part when defined.
+fn query(problem: &Problem, s: Sample, order: Order) -> Query {
     let tool = s.robot.as_ref().map(|q| problem.robot.tool_pose(q));
     Query {
         sample: s,
         tool,
-        direction,
+        order,
     }
 }
 
-/// A random direction, so samplers and metrics are tried for both trees.
-fn direction(rng: &mut Rng) -> Direction {
+/// A random order, so metrics are tried for motions from and to a vertex.
+fn order(rng: &mut Rng) -> Order {
     if rng.random_bool(0.5) {
-        Direction::Forward
+        Order::FromVertex
     } else {
-        Direction::Backward
+        Order::ToVertex
     }
 }
 
+/// A random tree root, so samplers are tried for both trees of a bidirectional planner.
+fn root(rng: &mut Rng) -> TreeRoot {
+    if rng.random_bool(0.5) {
+        TreeRoot::Start
+    } else {
+        TreeRoot::Goal
+    }
+}
+
+/// Joint vectors uniform within the limits (±π for an unbounded joint) and objects uniform on a
+/// random support, for checks of a scenario whose planner uses no sampler.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct UniformSampler;
+
+impl Sampler for UniformSampler {
+    fn name(&self) -> &str {
+        "uniform"
+    }
+
+    fn sample(&self, problem: &Problem, rng: &mut Rng) -> Sample {
+        Sample {
+            robot: Some(self.robot(problem, rng)),
+            objects: (0..problem.objects.len())
+                .map(|i| (!problem.supports.is_empty()).then(|| self.object_pose(problem, i, rng)))
+                .collect(),
+        }
+    }
+
+    fn robot(&self, problem: &Problem, rng: &mut Rng) -> Vec<f64> {
+        problem
+            .robot
+            .limits()
+            .iter()
+            .map(|l| {
+                let (lo, hi) = (
+                    l.min.max(-std::f64::consts::PI),
+                    l.max.min(std::f64::consts::PI),
+                );
+                let (lo, hi) = if lo <= hi { (lo, hi) } else { (l.min, l.min) };
+                if hi > lo {
+                    rng.random_range(lo..=hi)
+                } else {
+                    lo
+                }
+            })
+            .collect()
+    }
+
+    fn object_pose(&self, problem: &Problem, i: usize, rng: &mut Rng) -> ObjectPose {
+        let start = problem.start.objects[i];
+        let Some(s) = problem
+            .supports
+            .get(rng.random_range(0..problem.supports.len().max(1)))
+        else {
+            return start;
+        };
+        let within = |rng: &mut Rng, (lo, hi): (f64, f64)| {
+            if hi > lo {
+                rng.random_range(lo..=hi)
+            } else {
+                lo
+            }
+        };
+        ObjectPose::new(within(rng, s.x), within(rng, s.y), s.z, start.yaw)
+            .with_attitude(start.attitude)
+    }
+}
+
+mod index;
 mod metric;
 mod planner;
 mod primitive;
@@ -116,8 +188,9 @@ mod sampler;
 #[cfg(test)]
 mod tests;
 
+pub use index::check_index;
 pub use metric::check_metric;
-pub use planner::{PlannerReport, check_planner};
+pub use planner::{PlanInputs, PlannerReport, check_planner};
 pub use primitive::{PrimitiveReport, check_primitive};
 pub use robot::check_robot;
 pub use sampler::check_sampler;

@@ -28,8 +28,8 @@ pub struct PrimitiveReport {
 /// problem has (a nested transit), so the plan can be replayed; a transit primitive makes only
 /// free segments; the validator accepts the motion with collisions off (primitives plan in
 /// empty space) and without start or goal conditions ([`validate_motion`]); `reached` means
-/// the motion ends at the target (within `problem.tolerance`; with no motion, that `from` is
-/// the target); and propagating again from the same generator state gives the same result.
+/// the motion ends exactly at the target (every coordinate equal; with no motion, that `from`
+/// is the target); and propagating again from the same generator state gives the same result.
 ///
 /// The report says how often the primitive was useful and moved; a caller that wants the
 /// primitive exercised checks `moved > 0`.
@@ -106,10 +106,7 @@ pub fn check_primitive(
 fn target(problem: &Problem, sampler: &dyn Sampler, from: &Config, rng: &mut Rng) -> Config {
     let n = problem.objects.len();
     match rng.random_range(0..3) {
-        0 => {
-            let dir = direction(rng);
-            sampler.sample(problem, dir, rng).complete(from)
-        }
+        0 => sample_for(sampler, problem, root(rng), rng).complete(from),
         1 if n > 0 => {
             let mut c = from.clone();
             let i = rng.random_range(0..n);
@@ -133,7 +130,7 @@ fn check_propagation(
     opts: &ValidationOptions,
 ) -> Result<(), String> {
     let Some(first) = p.segments.first() else {
-        if p.reached && !from.approx_eq(towards, problem.tolerance) {
+        if p.reached && !from.approx_eq(towards, 0.0) {
             return Err(format!(
                 "reports the target reached with no motion, {:e} away from it",
                 from.max_delta(towards)
@@ -147,20 +144,30 @@ fn check_propagation(
             .primitive(label)
             .is_some_and(|q| q.kind() == PrimitiveKind::Transit)
     };
+    let kinds = &problem.contact_kinds;
+    let declared = primitive.contact_kinds();
     for (k, s) in p.segments.iter().enumerate() {
         let own = s.primitive == name;
-        let nested_transit = s.contact == Contact::Free && transit_named(&s.primitive);
+        let contact = kinds.name(s.contact.kind);
+        let nested_transit = s.contact.is_free() && transit_named(&s.primitive);
         if !(own || nested_transit) {
             return Err(format!(
-                "segment {k} is labelled `{}` ({:?}), neither its own name nor a transit \
-                 primitive of the problem",
-                s.primitive, s.contact
+                "segment {k} is labelled `{}` (contact `{contact}`), neither its own name nor \
+                 a transit primitive of the problem",
+                s.primitive
             ));
         }
-        if primitive.kind() == PrimitiveKind::Transit && s.contact != Contact::Free {
+        if !s.contact.is_free() && !declared.contains(&contact) {
             return Err(format!(
-                "a transit primitive made segment {k} with contact {:?}",
-                s.contact
+                "segment {k} is in contact `{contact}`, which the primitive does not declare \
+                 (Primitive::contact_kinds: {declared:?})"
+            ));
+        }
+        let moves = kinds.get(s.contact.kind).is_some_and(|c| c.moves_object());
+        if primitive.kind() == PrimitiveKind::Transit && moves {
+            return Err(format!(
+                "a transit primitive made segment {k} in contact `{contact}`, which moves an \
+                 object"
             ));
         }
         if s.waypoints.is_empty() {
@@ -197,7 +204,7 @@ fn check_propagation(
     validate_motion(problem, &p.segments, opts)
         .map_err(|v| format!("the validator rejects the motion (collisions aside): {v}"))?;
     let end = p.segments.last().map_or(from, |s| s.end());
-    if p.reached && !end.approx_eq(towards, problem.tolerance) {
+    if p.reached && !end.approx_eq(towards, 0.0) {
         return Err(format!(
             "reports the target reached, but the motion ends {:e} away from it, at {end:?}",
             end.max_delta(towards)

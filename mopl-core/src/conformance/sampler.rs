@@ -29,8 +29,11 @@ pub fn check_sampler(
         })
     };
     for _ in 0..cases {
-        for dir in [Direction::Forward, Direction::Backward] {
-            let s = sampler.sample(problem, dir, rng);
+        for dir in [None, Some(TreeRoot::Start), Some(TreeRoot::Goal)] {
+            let s = match dir {
+                None => sampler.sample(problem, rng),
+                Some(root) => sample_for(sampler, problem, root, rng),
+            };
             if s.objects.len() != n {
                 return fail(format!(
                     "a {dir:?} sample has {} object entries, the problem has {n} objects",

@@ -7,7 +7,9 @@ use rand::SeedableRng;
 
 use super::*;
 use crate::collision::Shape;
+use crate::contact::Contact;
 use crate::goal::{CoordGoal, Goal, ObjectGoal};
+use crate::metric::MetricBounds;
 use crate::problem::{Object, ProblemParts, Support};
 use crate::stats::{Outcome, OutcomeKind, PlanStats};
 use crate::test_ball::Ball;
@@ -21,8 +23,12 @@ enum Fault {
     /// Planner: a plan that misses the goal.
     First,
     /// Metric: a tool bound factor too large. Primitive: starts off `from`. Planner: never
-    /// solves.
+    /// solves. Index: answers with the newest vertex.
     Second,
+    /// Planner: another plan every run.
+    Third,
+    /// Planner: claims a cost above its plan's.
+    Fourth,
 }
 
 /// Uniform in the limits, objects uniform on the floor.
@@ -32,7 +38,7 @@ impl Sampler for Uniform {
     fn name(&self) -> &str {
         "uniform"
     }
-    fn sample(&self, problem: &Problem, _direction: Direction, rng: &mut Rng) -> Sample {
+    fn sample(&self, problem: &Problem, rng: &mut Rng) -> Sample {
         Sample {
             robot: Some(self.robot(problem, rng)),
             objects: (0..problem.objects.len())
@@ -66,6 +72,16 @@ impl Metric for ToolDistance {
             (t.translation.vector - v.tool.translation.vector).norm()
         });
         if self.0 == Fault::First { d + 1.0 } else { d }
+    }
+    fn bounds(&self) -> Option<&dyn MetricBounds> {
+        Some(self)
+    }
+}
+
+impl MetricBounds for ToolDistance {
+    fn group_lower_bound(&self, _objects: &[ObjectPose], tools: &ToolBox, q: &Query) -> f64 {
+        q.tool
+            .map_or(0.0, |t| tools.distance_to(&t.translation.vector))
     }
     fn tool_lower_bound_factor(&self) -> f64 {
         if self.0 == Fault::Second { 10.0 } else { 1.0 }
@@ -104,13 +120,7 @@ impl Primitive for Line {
             "line"
         };
         Propagation {
-            segments: vec![Segment::line(
-                label,
-                PrimitiveKind::Transit,
-                Contact::Free,
-                a,
-                b,
-            )],
+            segments: vec![Segment::line(label, Contact::FREE, a, b)],
             reached: true,
         }
     }
@@ -119,9 +129,15 @@ impl Primitive for Line {
 /// Plans the straight line from the start to the goal.
 struct Straight(Fault);
 
+/// Runs of [`Straight`] with [`Fault::Third`] so far: its plans change from run to run.
+static RUNS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+
 impl Planner for Straight {
     fn name(&self) -> &str {
         "straight"
+    }
+    fn transition_cost(&self) -> Option<f64> {
+        Some(1.0)
     }
     fn plan(&self, ctx: &PlanContext) -> Outcome {
         let p = ctx.problem;
@@ -130,23 +146,34 @@ impl Planner for Straight {
         if self.0 == Fault::First {
             end.robot[0] += 0.5;
         }
+        let mut via = p.start.clone();
+        if self.0 == Fault::Third {
+            let n = RUNS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            via.robot[1] += 0.01 * (n % 7) as f64;
+        }
         let solved = self.0 != Fault::Second;
+        let plan = Trajectory {
+            segments: vec![
+                Segment::line("line", Contact::FREE, p.start.clone(), via.clone()),
+                Segment::line("line", Contact::FREE, via, end),
+            ],
+        };
+        let cost = crate::cost::path_cost(&plan, 1.0);
         Outcome {
             kind: if solved {
                 OutcomeKind::Solved
             } else {
                 OutcomeKind::TimedOut
             },
-            trajectory: solved.then(|| Trajectory {
-                segments: vec![Segment::line(
-                    "line",
-                    PrimitiveKind::Transit,
-                    Contact::Free,
-                    p.start.clone(),
-                    end,
-                )],
-            }),
-            stats: PlanStats::default(),
+            trajectory: solved.then_some(plan),
+            stats: PlanStats {
+                cost: Some(if self.0 == Fault::Fourth {
+                    cost + 1.0
+                } else {
+                    cost
+                }),
+                ..PlanStats::default()
+            },
         }
     }
 }
@@ -173,6 +200,8 @@ fn problem(lazy: bool) -> Problem {
         }],
         sampling_box: None,
         primitives: vec![Box::new(Line(Fault::None))],
+        contact_kinds: crate::contact::ContactKinds::default(),
+        labels: Vec::new(),
         start: Config {
             robot: vec![-1.0, -1.0],
             objects: vec![ObjectPose::new(-1.0, 1.0, 0.5, 0.0)],
@@ -239,8 +268,14 @@ fn the_planner_check_catches_an_invalid_plan_and_a_low_success_rate() {
         Uniform(Fault::None),
         ToolDistance(Fault::None),
     );
+    let inputs = PlanInputs {
+        problem: &p,
+        sampler: Some(&s),
+        metric: Some(&m),
+        index: None,
+    };
     let check = |planner: &dyn Planner, min: f64| {
-        check_planner(planner, &p, &s, &m, &[1, 2], Duration::from_secs(1), min)
+        check_planner(planner, inputs, &[1, 2], Duration::from_secs(1), min)
     };
     let r = check(&Straight(Fault::None), 1.0).unwrap();
     assert_eq!((r.runs, r.solved), (2, 2));
@@ -254,5 +289,66 @@ fn the_planner_check_catches_an_invalid_plan_and_a_low_success_rate() {
     assert_eq!(
         check(&Straight(Fault::Second), 0.0).unwrap().unsolved_seeds,
         [1, 2]
+    );
+    let e = check(&Straight(Fault::Third), 1.0).unwrap_err();
+    assert!(e.contains("the same seed gave another outcome"), "{e}");
+    let e = check(&Straight(Fault::Fourth), 1.0).unwrap_err();
+    assert!(e.contains("but the planner claims"), "{e}");
+}
+
+/// A linear scan, or with [`Fault::Second`] one that answers with the newest vertex.
+struct Scan(Fault);
+
+struct ScanIndex(Fault, LinearScan);
+
+impl NearestIndex for ScanIndex {
+    fn insert(&mut self, id: usize, config: &Config, tool: &Iso3) {
+        self.1.insert(id, config, tool);
+    }
+    fn nearest(
+        &self,
+        q: &Query,
+        metric: &dyn Metric,
+        configs: &[Config],
+        tools: &[Iso3],
+    ) -> Option<(usize, f64)> {
+        let best = self.1.nearest(q, metric, configs, tools);
+        match (self.0, self.1.len()) {
+            (Fault::Second, n) if n > 1 => {
+                let v = VertexView {
+                    config: &configs[n - 1],
+                    tool: &tools[n - 1],
+                };
+                Some((n - 1, metric.distance(v, q)))
+            }
+            _ => best,
+        }
+    }
+    fn len(&self) -> usize {
+        self.1.len()
+    }
+}
+
+impl IndexBuilder for Scan {
+    fn name(&self) -> &str {
+        "scan"
+    }
+    fn build(&self) -> Box<dyn NearestIndex> {
+        Box::new(ScanIndex(self.0, LinearScan::default()))
+    }
+}
+
+#[test]
+fn the_index_check_catches_an_index_that_answers_otherwise() {
+    let (p, s, m) = (
+        problem(false),
+        Uniform(Fault::None),
+        ToolDistance(Fault::None),
+    );
+    check_index(&Scan(Fault::None), &p, &s, &m, &mut rng(), 30).unwrap();
+    let e = check_index(&Scan(Fault::Second), &p, &s, &m, &mut rng(), 30).unwrap_err();
+    assert!(
+        e.starts_with("index `scan`") && e.contains("the linear scan says"),
+        "{e}"
     );
 }

@@ -934,7 +934,7 @@ mod tests {
                 }
             } else {
                 ContactState::Held {
-                    grasp: Iso3::identity(),
+                    grasp: mopl_core::Grasp(Iso3::identity()),
                 }
             }
         };

@@ -16,7 +16,10 @@
 
 use mopl_core::collision::{BodyId, CheckScope, CollisionWorld};
 use mopl_core::robot::{IkGoal, Orientation};
-use mopl_core::{Config, Contact, Iso3, ObjectPose, Problem, Rng, Shape, Vec3};
+use mopl_core::{
+    Config, Contact, ContactKindId, Grasp, GraspFamily, GraspOffset, Iso3, ObjectPose, ParamError,
+    Problem, Rng, Shape, TaskError, Vec3,
+};
 use nalgebra::{Matrix3, Rotation3, Translation3, UnitQuaternion};
 use rand::RngExt;
 use rand::seq::SliceRandom;
@@ -35,7 +38,7 @@ pub enum ContactState {
     /// Held by the tool: `grasp` is the object's pose in the tool frame.
     Held {
         /// Tool frame → object frame.
-        grasp: Iso3,
+        grasp: Grasp,
     },
 }
 
@@ -75,43 +78,35 @@ impl Default for GripperParams {
 
 impl GripperParams {
     /// Checks every value.
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), ParamError> {
         let ok = |v: f64| v.is_finite() && v >= 0.0;
-        if !(ok(self.opening) && self.opening > 0.0) {
-            return Err(format!("gripper opening must be > 0, got {}", self.opening));
-        }
-        if !ok(self.margin) || !ok(self.slide) || self.slide > 1.0 {
-            return Err("gripper margin must be ≥ 0 and slide in [0, 1]".into());
+        ParamError::positive("opening", self.opening)?;
+        ParamError::non_negative("margin", self.margin)?;
+        if !ok(self.slide) || self.slide > 1.0 {
+            return Err(ParamError::new(
+                "slide",
+                format!("gripper slide must be in [0, 1], got {}", self.slide),
+            ));
         }
         let (a, b) = self.depth;
         if !(ok(a) && ok(b) && a <= b && b <= 1.0) {
-            return Err(format!(
-                "gripper depth must be a range within [0, 1], got ({a}, {b})"
+            return Err(ParamError::new(
+                "depth",
+                format!("gripper depth must be a range within [0, 1], got ({a}, {b})"),
             ));
         }
         Ok(())
     }
 }
 
-/// One way the gripper can take the object: the tool's rotation in the object frame and the
-/// object axes along which the grasp centre may be offset.
-#[derive(Debug, Clone, Copy)]
-struct GraspFamily {
-    /// Tool frame's rotation in the object frame.
-    rotation: UnitQuaternion<f64>,
-    /// Outward normal of the approach face (object frame) and its half extent.
-    face: (Vec3, f64),
-    /// The face's in-plane axis across the closing direction, and its half extent.
-    side: (Vec3, f64),
-}
-
 /// The contact states of one cuboid object and the operations RMR* samples them with.
 #[derive(Debug, Clone)]
 pub struct RigidContacts {
     object: usize,
-    gripper: GripperParams,
     /// Attitudes of the faces the object may rest on.
     resting: Vec<UnitQuaternion<f64>>,
+    /// The gripper's grasps: 24 families (approach face × closing face pair × way round), each
+    /// with its offsets towards the approach face and along it.
     families: Vec<GraspFamily>,
     /// Supports placements are sampled on.
     supports: Vec<usize>,
@@ -121,6 +116,8 @@ pub struct RigidContacts {
     /// object), computed once: transition sampling asks for them at every attempt.
     tool_link_ids: Vec<usize>,
     held_allowed: Vec<(BodyId, BodyId)>,
+    /// The problem's contact kind for a held object.
+    hold: ContactKindId,
 }
 
 /// The orders of a stratified sample of contacts ([`RigidContacts::strata`]): indices into
@@ -131,6 +128,9 @@ pub struct Strata {
     faces: Vec<usize>,
     families: Vec<usize>,
 }
+
+/// The contact kind of a held object ([`ContactKind::hold`](mopl_core::ContactKind::hold)).
+pub const HOLD: &str = "hold";
 
 /// Tries of a rejection sampler before it gives up.
 const TRIES: usize = 100;
@@ -148,18 +148,40 @@ impl RigidContacts {
         object: usize,
         gripper: GripperParams,
         supports: Vec<usize>,
-    ) -> Result<RigidContacts, String> {
-        gripper.check()?;
-        let o = problem
-            .objects
-            .get(object)
-            .ok_or_else(|| format!("the problem has no object {object}"))?;
+    ) -> Result<RigidContacts, TaskError> {
+        gripper.check().map_err(|e| e.within("gripper"))?;
+        let o = problem.objects.get(object).ok_or_else(|| {
+            ParamError::new(
+                "object",
+                format!(
+                    "the problem has no object {object} ({} objects)",
+                    problem.objects.len()
+                ),
+            )
+        })?;
         let Shape::Cuboid { half_extents: h } = o.shape else {
-            return Err(format!(
-                "RMR* grasps and places cuboids; `{}` is a {:?}",
-                o.name, o.shape
+            return Err(TaskError::part(
+                format!("objects[{object}].shape"),
+                format!(
+                    "RMR* grasps and places cuboids; `{}` is a {:?}",
+                    o.name, o.shape
+                ),
             ));
         };
+        let hold = problem
+            .contact_kinds
+            .id(HOLD)
+            .filter(|&id| problem.contact_kinds.kind(id).attaches())
+            .ok_or_else(|| {
+                TaskError::part(
+                    "planner",
+                    format!(
+                        "RMR* holds the object in contact kind `{HOLD}`, which the problem does \
+                         not declare as an attachment (kinds: {})",
+                        problem.contact_kinds.names().join(", ")
+                    ),
+                )
+            })?;
         let axes = [Vec3::x(), Vec3::y(), Vec3::z()];
         let mut resting = Vec::new();
         for (k, a) in axes.iter().enumerate() {
@@ -190,10 +212,25 @@ impl RigidContacts {
                         let rotation = UnitQuaternion::from_rotation_matrix(
                             &Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[x, y, z])),
                         );
+                        // The grasp centre moves towards the approach face by `depth` and
+                        // along the face across the fingers by `slide` (fractions of the half
+                        // extents).
                         families.push(GraspFamily {
                             rotation,
-                            face: (normal, h[k]),
-                            side: (axes[m], h[m]),
+                            centre: Vec3::zeros(),
+                            offsets: vec![
+                                GraspOffset {
+                                    axis: normal,
+                                    scale: h[k],
+                                    range: gripper.depth,
+                                },
+                                GraspOffset {
+                                    axis: axes[m],
+                                    scale: h[m],
+                                    range: (-gripper.slide, gripper.slide),
+                                },
+                            ],
+                            free_turn: None,
                         });
                     }
                 }
@@ -205,7 +242,10 @@ impl RigidContacts {
             supports
         };
         if supports.is_empty() {
-            return Err("RMR* needs a support to place the object on".into());
+            return Err(TaskError::part(
+                "supports",
+                "RMR* needs a support to place the object on",
+            ));
         }
         let q0: Vec<f64> = problem
             .robot
@@ -224,13 +264,16 @@ impl RigidContacts {
             .collect();
         Ok(RigidContacts {
             object,
-            gripper,
             resting,
             families,
             supports,
             tool_link_ids: tool_links.iter().map(|(l, _)| *l).collect(),
             tool_links,
-            held_allowed: CollisionWorld::allowed_pairs(&*problem.robot, &Contact::Hold { object }),
+            held_allowed: CollisionWorld::allowed_pairs(
+                &*problem.robot,
+                &Contact::with(hold, object),
+            ),
+            hold,
         })
     }
 
@@ -358,23 +401,15 @@ impl RigidContacts {
 
     /// A grasp of family `family` (or a random one), its offsets uniform.
     fn grasp(&self, family: Option<usize>, rng: &mut Rng) -> ContactState {
-        let f = self.families[family.unwrap_or_else(|| rng.random_range(0..self.families.len()))];
-        let (lo, hi) = self.gripper.depth;
-        let depth = if hi > lo {
-            rng.random_range(lo..=hi)
-        } else {
-            lo
-        };
-        let slide = if self.gripper.slide > 0.0 {
-            rng.random_range(-self.gripper.slide..=self.gripper.slide)
-        } else {
-            0.0
-        };
-        let centre = f.face.0 * (depth * f.face.1) + f.side.0 * (slide * f.side.1);
-        let tool_in_object = Iso3::from_parts(Translation3::from(centre), f.rotation);
+        let f = &self.families[family.unwrap_or_else(|| rng.random_range(0..self.families.len()))];
         ContactState::Held {
-            grasp: tool_in_object.inverse(),
+            grasp: f.sample(rng),
         }
+    }
+
+    /// The grasp families (the shared grasp model, `mopl_core::grasp`).
+    pub fn families(&self) -> &[GraspFamily] {
+        &self.families
     }
 
     /// The object's pose with the robot at `q` in contact `sigma`.
@@ -382,7 +417,7 @@ impl RigidContacts {
         match sigma {
             ContactState::Placed { pose, .. } => *pose,
             ContactState::Held { grasp } => {
-                ObjectPose::from_isometry(&(problem.robot.tool_pose(q) * grasp))
+                ObjectPose::from_isometry(&grasp.object_pose(&problem.robot.tool_pose(q)))
             }
         }
     }
@@ -401,10 +436,8 @@ impl RigidContacts {
     /// The trajectory's contact label of `sigma`.
     pub fn contact(&self, sigma: &ContactState) -> Contact {
         match sigma {
-            ContactState::Placed { .. } => Contact::Free,
-            ContactState::Held { .. } => Contact::Hold {
-                object: self.object,
-            },
+            ContactState::Placed { .. } => Contact::FREE,
+            ContactState::Held { .. } => Contact::with(self.hold, self.object),
         }
     }
 
@@ -486,7 +519,7 @@ impl RigidContacts {
             | (ContactState::Held { grasp }, ContactState::Placed { pose, .. }) => (pose, grasp),
             _ => return None,
         };
-        let tool = place.isometry() * grasp.inverse();
+        let tool = grasp.tool_pose(place);
         if !self.gripper_clear(problem, place, &tool, links) {
             return None;
         }

@@ -1,4 +1,5 @@
-//! RMR*, the random manipulation roadmap of papers/rmr-star.txt: an asymptotically optimal
+//! RMR*, the random manipulation roadmap of Schmitt et al., "Optimal, Sampling-Based
+//! Manipulation Planning" (ICRA 2017): an asymptotically optimal
 //! planner for picking and placing one rigid object, regrasping as often as pays. An offline
 //! phase samples contact states (placements and grasps), one shared PRM* and transitions between
 //! contacts ([`roadmap`]); a query docks the start, searches the cheapest path into the goal
@@ -18,13 +19,23 @@ pub mod roadmap;
 use std::sync::Arc;
 use std::time::Instant;
 
-use mopl_core::{Outcome, OutcomeKind, PlanContext, PlanStats, Planner, Problem};
+use mopl_core::{
+    Outcome, OutcomeKind, ParamError, PlanContext, PlanStats, Planner, Problem, TaskError,
+};
 use serde::Deserialize;
 
 pub use contact::{ContactState, GripperParams, RigidContacts, Strata};
 pub use ptr::{Ptr, PtrParams};
 pub use query::{QueryOutcome, QueryParams};
 pub use roadmap::{Roadmap, Sizes};
+
+/// The names of RMR*'s figures in [`PlanStats::extras`]: its two phases.
+pub mod figures {
+    /// Building (or copying) the roadmap, the offline phase (s).
+    pub const ROADMAP_S: &str = "roadmap_s";
+    /// The query: docking, search, lazy checks, simplification (s).
+    pub const QUERY_S: &str = "query_s";
+}
 
 /// Settings of [`RmrStar`].
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -53,9 +64,7 @@ pub struct RmrStarParams {
     /// none, `u64::MAX` for purely lazy searches as in the paper. Either way the path found is
     /// checked and the answer is the same, the cheapest path over free edges. Where many
     /// links collide, screening as they settle drops them before they make a path, in a few
-    /// rounds instead of hundreds (rmr_cube_7 at n = 25, seed 14: 4 searches instead of 195,
-    /// 0.12 s instead of 0.29 s); a screen that passes takes about 0.02 ms, a free link's
-    /// check 0.3–1 ms.
+    /// rounds instead of hundreds (BENCHMARKS.md has the figures).
     pub lazy_rounds: u64,
     /// A roadmap file (written by `mopl roadmap`, relative to the scenario file) to query
     /// instead of building a roadmap per run. The scenario loader reads it.
@@ -90,20 +99,22 @@ pub struct RmrStar {
 
 impl RmrStar {
     /// A planner registered as `name`.
-    pub fn new(name: impl Into<String>, params: RmrStarParams) -> Result<RmrStar, String> {
+    pub fn new(name: impl Into<String>, params: RmrStarParams) -> Result<RmrStar, ParamError> {
         if params.n == 0 {
-            return Err("n must be at least 1".into());
+            return Err(ParamError::new("n", "n must be at least 1"));
         }
         if !(params.transition_cost.is_finite() && params.transition_cost > 0.0) {
-            return Err(format!(
-                "transition_cost must be > 0 (the optimality proof needs a positive lower bound), got {}",
-                params.transition_cost
+            return Err(ParamError::new(
+                "transition_cost",
+                format!(
+                    "transition_cost must be > 0 (the optimality proof needs a positive lower \
+                     bound), got {}",
+                    params.transition_cost
+                ),
             ));
         }
-        params.gripper.check()?;
-        if !(params.retreat.is_finite() && params.retreat >= 0.0) {
-            return Err(format!("retreat must be ≥ 0 m, got {}", params.retreat));
-        }
+        params.gripper.check().map_err(|e| e.within("gripper"))?;
+        ParamError::non_negative("retreat", params.retreat)?;
         Ok(RmrStar {
             name: name.into(),
             params,
@@ -132,7 +143,7 @@ impl RmrStar {
     }
 
     /// The contact model of `problem`'s object.
-    pub fn contacts(&self, problem: &Problem) -> Result<RigidContacts, String> {
+    pub fn contacts(&self, problem: &Problem) -> Result<RigidContacts, TaskError> {
         contact_model(
             problem,
             &self.params.placements,
@@ -142,7 +153,7 @@ impl RmrStar {
     }
 
     /// The offline phase alone: the roadmap for `problem`'s robot, obstacles and object.
-    pub fn build_roadmap(&self, problem: &Problem, seed: u64) -> Result<Roadmap, String> {
+    pub fn build_roadmap(&self, problem: &Problem, seed: u64) -> Result<Roadmap, TaskError> {
         let contacts = self.contacts(problem)?;
         Ok(Roadmap::build(
             problem,
@@ -171,7 +182,7 @@ impl RmrStar {
         roadmap: &mut Roadmap,
         seed: u64,
         deadline: Option<Instant>,
-    ) -> Result<QueryOutcome, String> {
+    ) -> Result<QueryOutcome, TaskError> {
         let contacts = self.contacts(problem)?;
         query::query(
             problem,
@@ -179,6 +190,7 @@ impl RmrStar {
             roadmap,
             &self.query_params(seed, deadline),
         )
+        .map_err(|e| TaskError::part("objects", e))
     }
 }
 
@@ -191,7 +203,7 @@ impl Planner for RmrStar {
         Some(self.params.transition_cost)
     }
 
-    fn check(&self, problem: &Problem) -> Result<(), String> {
+    fn check(&self, problem: &Problem) -> Result<(), TaskError> {
         let contacts = self.contacts(problem)?;
         check_task(problem, &contacts, &self.params.gripper)?;
         let Some(r) = &self.roadmap else {
@@ -211,14 +223,20 @@ impl Planner for RmrStar {
                     .take(60)
                     .collect::<String>()
             };
-            return Err(format!(
-                "the roadmap was built for another scene: it has `…{}…` where this scene has `…{}…`",
-                near(&r.scene),
-                near(&key)
-            ));
+            return Err(ParamError::new(
+                "roadmap",
+                format!(
+                    "the roadmap was built for another scene: it has `…{}…` where this scene \
+                     has `…{}…`",
+                    near(&r.scene),
+                    near(&key)
+                ),
+            )
+            .into());
         }
-        r.check_whole(problem)
-            .map_err(|e| format!("the roadmap is not whole: {e}"))
+        r.check_whole(problem).map_err(|e| {
+            ParamError::new("roadmap", format!("the roadmap is not whole: {e}")).into()
+        })
     }
 
     fn plan(&self, ctx: &PlanContext) -> Outcome {
@@ -248,7 +266,7 @@ impl Planner for RmrStar {
             ),
         };
         roadmap.prepare(self.params.transition_cost);
-        stats.roadmap_s = started.elapsed().as_secs_f64();
+        stats.add_extra(figures::ROADMAP_S, started.elapsed().as_secs_f64());
         let q0 = Instant::now();
         let result = query::query(
             problem,
@@ -256,7 +274,7 @@ impl Planner for RmrStar {
             &mut roadmap,
             &self.query_params(ctx.seed, deadline),
         );
-        stats.query_s = q0.elapsed().as_secs_f64();
+        stats.add_extra(figures::QUERY_S, q0.elapsed().as_secs_f64());
         stats.total_s = started.elapsed().as_secs_f64();
         stats.vertices =
             (roadmap.len() * roadmap.contacts.len() + roadmap.transitions.len()) as u64;
@@ -270,7 +288,7 @@ impl Planner for RmrStar {
         match found.trajectory {
             Some(t) => {
                 stats.cost = found.cost;
-                stats.record_path(&t, &*problem.robot, problem.resolution);
+                stats.record_path(&t, problem);
                 Outcome {
                     kind: OutcomeKind::Solved,
                     trajectory: Some(t),
@@ -292,10 +310,11 @@ fn contact_model(
     placements: &[String],
     object: usize,
     gripper: &GripperParams,
-) -> Result<RigidContacts, String> {
+) -> Result<RigidContacts, TaskError> {
     let supports = placements
         .iter()
-        .map(|name| {
+        .enumerate()
+        .map(|(k, name)| {
             problem
                 .supports
                 .iter()
@@ -303,7 +322,10 @@ fn contact_model(
                 .ok_or_else(|| {
                     let known: Vec<&str> =
                         problem.supports.iter().map(|s| s.name.as_str()).collect();
-                    format!("placements: no support `{name}` (the scenario has {known:?})")
+                    ParamError::new(
+                        format!("placements[{k}]"),
+                        format!("no support `{name}` (the scenario has {known:?})"),
+                    )
                 })
         })
         .collect::<Result<Vec<_>, _>>()?;
@@ -316,24 +338,33 @@ fn check_task(
     problem: &Problem,
     contacts: &RigidContacts,
     gripper: &GripperParams,
-) -> Result<(), String> {
+) -> Result<(), TaskError> {
     if problem.robot.ik().is_none() {
-        return Err(
-            "RMR* and PTR sample transitions by inverse kinematics; the robot has none".into(),
-        );
-    }
-    if contacts.counts().1 == 0 {
-        return Err(format!(
-            "no face pair of `{}` fits between the gripper's fingers (opening {} m)",
-            problem.objects[contacts.object()].name,
-            gripper.opening
+        return Err(TaskError::part(
+            "robot",
+            "RMR* and PTR sample transitions by inverse kinematics; the robot has none",
         ));
     }
-    let start = problem.start.objects[contacts.object()];
-    if problem.support_of(&start).is_none() {
-        return Err("the object must start on a support".into());
+    let object = contacts.object();
+    if contacts.counts().1 == 0 {
+        return Err(TaskError::part(
+            format!("objects[{object}].shape"),
+            format!(
+                "no face pair of `{}` fits between the gripper's fingers (opening {} m)",
+                problem.objects[object].name, gripper.opening
+            ),
+        ));
     }
-    robot_goal(problem).map(|_| ())
+    let start = problem.start.objects[object];
+    if problem.support_of(&start).is_none() {
+        return Err(TaskError::part(
+            format!("objects[{object}].start"),
+            "the object must start on a support",
+        ));
+    }
+    robot_goal(problem)
+        .map(|_| ())
+        .map_err(|e| TaskError::part("goal", e))
 }
 
 /// The robot's goal configuration when the goal fixes every joint, `None` when it leaves every

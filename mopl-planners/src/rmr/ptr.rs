@@ -10,7 +10,10 @@
 use std::time::Instant;
 
 use mopl_core::space::joint_distance;
-use mopl_core::{Iso3, Outcome, OutcomeKind, PlanContext, PlanStats, Planner, Problem, Rng};
+use mopl_core::{
+    Iso3, Outcome, OutcomeKind, ParamError, PlanContext, PlanStats, Planner, Problem, Rng,
+    TaskError,
+};
 use rand::{RngExt, SeedableRng};
 use serde::Deserialize;
 
@@ -218,36 +221,35 @@ impl Connect {
 
 impl Ptr {
     /// A planner registered as `name`.
-    pub fn new(name: impl Into<String>, params: PtrParams) -> Result<Ptr, String> {
-        if !(params.transition_cost.is_finite() && params.transition_cost > 0.0) {
-            return Err(format!(
-                "transition_cost must be > 0, got {}",
-                params.transition_cost
-            ));
+    pub fn new(name: impl Into<String>, params: PtrParams) -> Result<Ptr, ParamError> {
+        ParamError::positive("transition_cost", params.transition_cost)?;
+        ParamError::positive("step", params.step)?;
+        if params.batch == 0 {
+            return Err(ParamError::new("batch", "batch must be at least 1"));
         }
-        if !(params.step.is_finite() && params.step > 0.0) {
-            return Err(format!("step must be > 0, got {}", params.step));
-        }
-        if params.batch == 0 || params.limit < params.batch {
-            return Err(format!(
-                "batch must be at least 1 and limit at least batch, got {} and {}",
-                params.batch, params.limit
+        if params.limit < params.batch {
+            return Err(ParamError::new(
+                "limit",
+                format!(
+                    "limit must be at least batch, got {} and {}",
+                    params.limit, params.batch
+                ),
             ));
         }
         if !(0.0..=1.0).contains(&params.goal_bias) {
-            return Err(format!(
-                "goal_bias must be in [0, 1], got {}",
-                params.goal_bias
+            return Err(ParamError::new(
+                "goal_bias",
+                format!("goal_bias must be in [0, 1], got {}", params.goal_bias),
             ));
         }
-        params.gripper.check()?;
+        params.gripper.check().map_err(|e| e.within("gripper"))?;
         Ok(Ptr {
             name: name.into(),
             params,
         })
     }
 
-    fn contacts(&self, problem: &Problem) -> Result<RigidContacts, String> {
+    fn contacts(&self, problem: &Problem) -> Result<RigidContacts, TaskError> {
         super::contact_model(
             problem,
             &self.params.placements,
@@ -280,7 +282,7 @@ impl Planner for Ptr {
         Some(self.params.transition_cost)
     }
 
-    fn check(&self, problem: &Problem) -> Result<(), String> {
+    fn check(&self, problem: &Problem) -> Result<(), TaskError> {
         super::check_task(problem, &self.contacts(problem)?, &self.params.gripper)
     }
 
@@ -457,7 +459,7 @@ impl Planner for Ptr {
         }
         let t = trajectory(problem, &contacts, &states, &runs, &self.name);
         stats.cost = Some(runs_cost(&runs, p.transition_cost));
-        stats.record_path(&t, &*problem.robot, problem.resolution);
+        stats.record_path(&t, problem);
         (stats.collision_checks, stats.collision_checks_free) = problem.world.counts();
         stats.total_s = started.elapsed().as_secs_f64();
         Outcome {

@@ -11,7 +11,7 @@ use std::collections::HashSet;
 use std::time::Instant;
 
 use mopl_core::space::joint_distance;
-use mopl_core::{Config, PrimitiveKind, Problem, Rng, Segment, Trajectory};
+use mopl_core::{Config, Problem, Rng, Segment, Trajectory};
 use rand::RngExt;
 use rayon::prelude::*;
 
@@ -945,14 +945,8 @@ pub(crate) fn trajectory(
                 waypoints[last].objects[i] = p;
             }
         }
-        let kind = if sigma.is_placed() {
-            PrimitiveKind::Transit
-        } else {
-            PrimitiveKind::Transfer
-        };
         segments.push(Segment {
             primitive: label.to_owned(),
-            kind,
             contact: contacts.contact(sigma),
             waypoints,
         });

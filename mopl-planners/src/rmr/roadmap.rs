@@ -532,7 +532,7 @@ fn free_edges(
         .map_init(
             || Checker::new(problem),
             |checker, i| {
-                let scope = checker.scope(&Contact::Free);
+                let scope = checker.scope(&Contact::FREE);
                 let a = config(i);
                 neighbours[i]
                     .iter()

@@ -14,8 +14,9 @@ use rayon::prelude::*;
 
 use super::benchplot::{self, RunFigures};
 use super::commands::{Failure, Limits, Loaded, run};
-use super::planfile::PlanFile;
-use super::report::{BenchReport, summaries, table};
+use super::report::{BenchReport, rows, summaries, table};
+use crate::Registry;
+use crate::planfile::PlanFile;
 
 /// What `mopl bench` was asked.
 pub struct BenchArgs {
@@ -60,8 +61,8 @@ impl RunResult {
 }
 
 /// Runs the benchmark; exit 0 when it ran, whatever the runs' outcomes.
-pub fn bench(a: &BenchArgs) -> Result<ExitCode, Failure> {
-    let mut loaded = Loaded::new(&a.scenario)?;
+pub fn bench(registry: &Registry, a: &BenchArgs) -> Result<ExitCode, Failure> {
+    let mut loaded = Loaded::new(registry, &a.scenario)?;
     if let Some(path) = &a.roadmap {
         loaded = loaded.with_roadmap(path)?;
     }
@@ -107,22 +108,35 @@ pub fn bench(a: &BenchArgs) -> Result<ExitCode, Failure> {
         if let Some(t) = &outcome.trajectory {
             if let Some(dir) = &a.plans {
                 let path = dir.join(format!("seed-{seed}.json"));
-                PlanFile::new(loaded.name(), &planner, seed, t.clone())
-                    .write(&path)
-                    .map_err(|e| format!("{}: cannot write the plan: {e}", path.display()))?;
+                PlanFile::new(
+                    loaded.name(),
+                    &planner,
+                    seed,
+                    t,
+                    &built.problem.contact_kinds,
+                )
+                .with_cost(outcome.stats.cost)
+                .write(&path)
+                .map_err(|e| format!("{}: cannot write the plan: {e}", path.display()))?;
             }
             if outcome.solved() {
                 violation = validate(&built.problem, t, &opts)
                     .err()
                     .map(|v| v.to_string());
                 // A planner that claims a cost must claim the plan's.
-                if let (None, Some(tc), Some(claimed)) = (
-                    &violation,
+                violation = match (
+                    violation,
                     built.planner.transition_cost(),
                     outcome.stats.cost,
                 ) {
-                    violation = mopl_core::cost::check_cost(t, tc, claimed).err();
-                }
+                    (None, Some(tc), Some(claimed)) => {
+                        mopl_core::cost::check_cost(t, tc, claimed).err()
+                    }
+                    (None, None, Some(claimed)) => Some(format!(
+                        "claims a cost of {claimed} without a transition cost to check it by"
+                    )),
+                    (v, _, _) => v,
+                };
             }
         }
         let r = RunResult {
@@ -176,6 +190,8 @@ pub fn bench(a: &BenchArgs) -> Result<ExitCode, Failure> {
         .filter(|r| r.counts())
         .map(|r| &r.stats)
         .collect();
+    // Every figure any run reports, so a report of no solved run still has its keys.
+    let rows = rows(&results.iter().map(|r| &r.stats).collect::<Vec<_>>());
     let report = BenchReport {
         scenario: loaded.name().to_owned(),
         objects,
@@ -188,7 +204,8 @@ pub fn bench(a: &BenchArgs) -> Result<ExitCode, Failure> {
         threads,
         jobs,
         seed0: a.seed0,
-        stats: summaries(&solved),
+        stats: summaries(&rows, &solved),
+        rows,
     };
     let ended = |k: OutcomeKind| results.iter().filter(|r| r.kind == k).count();
     let failures = [

@@ -4,19 +4,17 @@
 use crate::cli::say;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::Arc;
 use std::time::Duration;
 
 use mopl_core::validate::{ValidationOptions, validate as check};
-use mopl_core::{
-    Outcome, OutcomeKind, PlanContext, PlanStats, Planner, Problem, Termination, Trajectory,
-};
+use mopl_core::{Outcome, OutcomeKind, PlanStats, Planner, Problem, Termination, Trajectory};
 use mopl_planners::rmr::{RmrStar, RmrStarParams, Roadmap};
-use mopl_scenarios::roadmap_file::read_roadmap;
-use mopl_scenarios::{Built, Params, Registry, Scenario};
-use std::sync::Arc;
 
-use super::planfile::PlanFile;
 use super::{player, svg};
+use crate::planfile::PlanFile;
+use crate::roadmap_file::read_roadmap;
+use crate::{Built, Params, Registry, Scenario};
 
 /// A message for stderr; the command then exits with 2 (bad input).
 pub type Failure = String;
@@ -26,38 +24,50 @@ pub const MAX_VERTICES: u64 = 5_000_000;
 
 /// `mopl list`.
 pub fn list() -> Result<ExitCode, Failure> {
-    for name in mopl_scenarios::bundled::names() {
+    for name in crate::bundled::names() {
         say!("{name}");
     }
     Ok(ExitCode::SUCCESS)
 }
 
 /// A scenario and the registry its plugin names resolve in.
-pub struct Loaded {
+pub struct Loaded<'r> {
     /// The scenario as read.
     pub scenario: Scenario,
-    /// The default registry.
-    pub registry: Registry,
+    /// The program's registry.
+    pub registry: &'r Registry,
     /// A roadmap read from a file, with the file's name: the scenario's RMR* planner queries
     /// it instead of building its own.
     roadmap: Option<(Arc<Roadmap>, PathBuf)>,
 }
 
-impl Loaded {
-    /// Loads a bundled scenario by name or a .ron file by path, and checks that it builds.
-    pub fn new(arg: &str) -> Result<Loaded, Failure> {
-        let loaded = Loaded {
-            scenario: mopl_scenarios::load(arg).map_err(|e| e.to_string())?,
-            registry: Registry::with_defaults(),
+impl<'r> Loaded<'r> {
+    /// Loads a bundled scenario by name or a .ron file by path, without building it.
+    pub fn read(registry: &'r Registry, arg: &str) -> Result<Loaded<'r>, Failure> {
+        Ok(Loaded {
+            scenario: crate::load(arg).map_err(|e| e.to_string())?,
+            registry,
             roadmap: None,
-        };
+        })
+    }
+
+    /// Loads a scenario and checks that it builds.
+    pub fn new(registry: &'r Registry, arg: &str) -> Result<Loaded<'r>, Failure> {
+        let loaded = Loaded::read(registry, arg)?;
         loaded.build()?;
         Ok(loaded)
     }
 
+    /// The problem alone, as validating and drawing plans need it.
+    pub fn problem(&self) -> Result<Problem, Failure> {
+        self.scenario
+            .build_problem(self.registry)
+            .map_err(|e| e.to_string())
+    }
+
     /// The same scenario, its RMR* planner querying the roadmap in `path`; checks that the
     /// roadmap was built for this scene.
-    pub fn with_roadmap(mut self, path: &Path) -> Result<Loaded, Failure> {
+    pub fn with_roadmap(mut self, path: &Path) -> Result<Loaded<'r>, Failure> {
         let roadmap = read_roadmap(path)?;
         self.roadmap = Some((Arc::new(roadmap), path.to_path_buf()));
         self.build()?;
@@ -68,7 +78,7 @@ impl Loaded {
     pub fn build(&self) -> Result<Built, Failure> {
         let mut built = self
             .scenario
-            .build(&self.registry)
+            .build(self.registry)
             .map_err(|e| e.to_string())?;
         if let Some((roadmap, path)) = &self.roadmap {
             let planner = self.rmr_star()?.with_roadmap(roadmap.clone());
@@ -151,17 +161,14 @@ impl Limits {
 
 /// One planning run of `built` with `seed` within `budget`.
 pub fn run(built: &Built, budget: &Budget, seed: u64) -> Outcome {
-    built.planner.plan(&PlanContext {
-        problem: &built.problem,
-        sampler: &*built.sampler,
-        metric: &*built.metric,
-        termination: Termination {
+    built.plan(
+        Termination {
             time_limit: Some(budget.timeout),
             max_iterations: budget.max_iterations,
             max_vertices: Some(budget.max_vertices),
         },
         seed,
-    })
+    )
 }
 
 /// Why a run ended, in words.
@@ -178,26 +185,35 @@ pub fn describe(kind: OutcomeKind, budget: &Budget) -> String {
     }
 }
 
+/// The summary of a run: the figures every planner reports, the planner's own extras (times
+/// in seconds), and for a plan its contacts and primitives by name.
 fn summary(s: &PlanStats, solved: bool) -> String {
     let mut lines = vec![
         format!("  time             {:.3} s", s.total_s),
         format!("  iterations       {}", s.iterations),
         format!("  vertices         {}", s.vertices),
     ];
-    if s.roadmap_s > 0.0 || s.query_s > 0.0 {
-        lines.push(format!("  roadmap          {:.3} s", s.roadmap_s));
-        lines.push(format!("  query            {:.3} s", s.query_s));
+    // A planner's own figures: times (named `…_s`) in seconds, the others as counts.
+    for (name, v) in &s.extras {
+        lines.push(match name.strip_suffix("_s") {
+            Some(_) => format!("  {name:<16} {v:.3} s"),
+            None => format!("  {name:<16} {v}"),
+        });
     }
     if let (true, Some(cost)) = (solved, s.cost) {
         lines.push(format!("  cost             {cost:.4}"));
     }
     if solved {
+        let counts = |m: &std::collections::BTreeMap<String, u64>| {
+            m.iter()
+                .map(|(k, n)| format!("{n} {k}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
         lines.push(format!("  path vertices    {}", s.path_vertices));
         lines.push(format!("  path length      {:.3} m", s.path_length_m));
-        lines.push(format!(
-            "  primitives       {} transits, {} pushes, {} transfers",
-            s.transits, s.pushes, s.transfers
-        ));
+        lines.push(format!("  contacts         {}", counts(&s.contacts)));
+        lines.push(format!("  primitives       {}", counts(&s.primitives)));
     }
     lines.join("\n")
 }
@@ -219,9 +235,9 @@ pub struct PlanArgs {
 }
 
 /// `mopl plan`: exit 0 with a plan, 1 without.
-pub fn plan(a: &PlanArgs) -> Result<ExitCode, Failure> {
+pub fn plan(registry: &Registry, a: &PlanArgs) -> Result<ExitCode, Failure> {
     a.pictures.available()?;
-    let mut loaded = Loaded::new(&a.scenario)?;
+    let mut loaded = Loaded::new(registry, &a.scenario)?;
     if let Some(path) = &a.roadmap {
         loaded = loaded.with_roadmap(path)?;
     }
@@ -238,7 +254,10 @@ pub fn plan(a: &PlanArgs) -> Result<ExitCode, Failure> {
     say!("{}", summary(&outcome.stats, outcome.solved()));
     let plan = outcome.trajectory.as_ref().filter(|_| outcome.solved());
     // Every plan is checked by the independent validator before it is reported as one.
-    let verdict = plan.map(|t| verify(&built, t, outcome.stats.cost));
+    let verdict = plan.map(|t| {
+        let tc = built.planner.transition_cost();
+        verify(&built.problem, tc, t, outcome.stats.cost)
+    });
     match &verdict {
         Some(Ok(what)) => say!("  validated        {what}"),
         Some(Err(why)) => eprintln!("the plan is invalid (a bug in the planner): {why}"),
@@ -247,17 +266,23 @@ pub fn plan(a: &PlanArgs) -> Result<ExitCode, Failure> {
     if let Some(path) = &a.out {
         match plan {
             Some(t) => {
-                PlanFile::new(loaded.name(), planner, a.seed, t.clone())
-                    .with_cost(outcome.stats.cost)
-                    .write(path)
-                    .map_err(|e| format!("{}: cannot write the plan: {e}", path.display()))?;
+                PlanFile::new(
+                    loaded.name(),
+                    planner,
+                    a.seed,
+                    t,
+                    &built.problem.contact_kinds,
+                )
+                .with_cost(outcome.stats.cost)
+                .write(path)
+                .map_err(|e| format!("{}: cannot write the plan: {e}", path.display()))?;
                 say!("plan written to {}", path.display());
             }
             None => eprintln!("no plan, so {} was not written", path.display()),
         }
     }
     let title = format!("{} · {planner} · seed {}", loaded.name(), a.seed);
-    a.pictures.write(&built, plan, &title)?;
+    a.pictures.write(&built.problem, plan, &title)?;
     Ok(match verdict {
         Some(Ok(_)) => ExitCode::SUCCESS,
         _ => ExitCode::from(1),
@@ -283,8 +308,12 @@ impl Pictures {
     }
 
     /// Writes those asked for; `title` heads the player page.
-    fn write(&self, built: &Built, plan: Option<&Trajectory>, title: &str) -> Result<(), Failure> {
-        let problem = &built.problem;
+    fn write(
+        &self,
+        problem: &Problem,
+        plan: Option<&Trajectory>,
+        title: &str,
+    ) -> Result<(), Failure> {
         save(&self.svg, "picture", || svg::render(problem, plan))?;
         save(&self.side_svg, "side view", || {
             svg::render_side(problem, plan)
@@ -340,7 +369,12 @@ fn save(path: &Option<PathBuf>, what: &str, make: impl FnOnce() -> String) -> Re
 
 /// `mopl view`: draws a saved plan into the pictures asked for (after validating it, so that a
 /// picture never shows a plan the scenario does not accept without saying so).
-pub fn view(scenario: &str, plan_path: &Path, pictures: &Pictures) -> Result<ExitCode, Failure> {
+pub fn view(
+    registry: &Registry,
+    scenario: &str,
+    plan_path: &Path,
+    pictures: &Pictures,
+) -> Result<ExitCode, Failure> {
     pictures.available()?;
     if pictures.none() {
         return Err(
@@ -349,35 +383,55 @@ pub fn view(scenario: &str, plan_path: &Path, pictures: &Pictures) -> Result<Exi
                 .into(),
         );
     }
-    let loaded = Loaded::new(scenario)?;
-    let plan = PlanFile::read(plan_path).map_err(|e| e.to_string())?;
-    let built = loaded.build()?;
-    if let Err(why) = verify(&built, &plan.trajectory, plan.cost) {
+    let loaded = Loaded::read(registry, scenario)?;
+    let problem = loaded.problem()?;
+    let file = PlanFile::read(plan_path).map_err(|e| e.to_string())?;
+    let trajectory = file
+        .trajectory(&problem.contact_kinds)
+        .map_err(|e| format!("{}: {e}", plan_path.display()))?;
+    if let Err(why) = check(&problem, &trajectory, &ValidationOptions::default()) {
         eprintln!(
             "warning: {} is not a valid plan of `{}`: {why}",
             plan_path.display(),
             loaded.name()
         );
     }
-    let title = format!("{} · {} · seed {}", loaded.name(), plan.planner, plan.seed);
-    pictures.write(&built, Some(&plan.trajectory), &title)?;
+    let title = format!("{} · {} · seed {}", loaded.name(), file.planner, file.seed);
+    pictures.write(&problem, Some(&trajectory), &title)?;
     Ok(ExitCode::SUCCESS)
 }
 
-/// `mopl validate`: exit 0 when the plan is valid, 1 when not.
-pub fn validate(scenario: &str, plan_path: &Path) -> Result<ExitCode, Failure> {
-    let loaded = Loaded::new(scenario)?;
-    let plan = PlanFile::read(plan_path).map_err(|e| e.to_string())?;
-    if plan.scenario != loaded.name() {
+/// `mopl validate`: exit 0 when the plan is valid, 1 when not. It builds the problem alone
+/// (robot, scene, goal, contact kinds, labels), not the primitives, sampler, metric or
+/// planner: only to recompute a claimed cost does it build the planner, for its transition
+/// cost.
+pub fn validate(
+    registry: &Registry,
+    scenario: &str,
+    plan_path: &Path,
+) -> Result<ExitCode, Failure> {
+    let loaded = Loaded::read(registry, scenario)?;
+    let problem = loaded.problem()?;
+    let file = PlanFile::read(plan_path).map_err(|e| e.to_string())?;
+    if file.scenario != loaded.name() {
         eprintln!(
             "warning: {} was made for scenario `{}`, checking it against `{}`",
             plan_path.display(),
-            plan.scenario,
+            file.scenario,
             loaded.name()
         );
     }
-    let built = loaded.build()?;
-    match verify(&built, &plan.trajectory, plan.cost) {
+    let verdict = match file.trajectory(&problem.contact_kinds) {
+        Err(e) => Err(e.to_string()),
+        Ok(t) => {
+            let transition_cost = match file.cost {
+                Some(_) => loaded.build()?.planner.transition_cost(),
+                None => None,
+            };
+            verify(&problem, transition_cost, &t, file.cost)
+        }
+    };
+    match verdict {
         Ok(what) => {
             say!("valid: {what}");
             Ok(ExitCode::SUCCESS)
@@ -389,18 +443,28 @@ pub fn validate(scenario: &str, plan_path: &Path) -> Result<ExitCode, Failure> {
     }
 }
 
-/// The validator's verdict on `trajectory` in `built`'s problem, and on its `claimed` cost when
-/// the planner has a transition cost: what was checked, or why it fails.
-fn verify(built: &Built, trajectory: &Trajectory, claimed: Option<f64>) -> Result<String, String> {
-    let r = check(&built.problem, trajectory, &ValidationOptions::default())
-        .map_err(|v| v.to_string())?;
-    let cost = match (claimed, built.planner.transition_cost()) {
+/// The validator's verdict on `trajectory` in `problem`, and on its `claimed` cost when the
+/// planner has a transition cost: what was checked, or why it fails. A cost claimed by a
+/// planner without a transition cost is a failure too.
+fn verify(
+    problem: &Problem,
+    transition_cost: Option<f64>,
+    trajectory: &Trajectory,
+    claimed: Option<f64>,
+) -> Result<String, String> {
+    let r = check(problem, trajectory, &ValidationOptions::default()).map_err(|v| v.to_string())?;
+    let cost = match (claimed, transition_cost) {
         (Some(claimed), Some(tc)) => {
             let c =
                 mopl_core::cost::check_cost(trajectory, tc, claimed).map_err(|e| e.to_string())?;
             format!(", cost {c:.6} as claimed")
         }
-        _ => String::new(),
+        (Some(claimed), None) => {
+            return Err(format!(
+                "the plan claims a cost of {claimed}, but the scenario's planner optimises none"
+            ));
+        }
+        (None, _) => String::new(),
     };
     Ok(format!(
         "{} segments, {} checks{cost}",
@@ -411,7 +475,7 @@ fn verify(built: &Built, trajectory: &Trajectory, claimed: Option<f64>) -> Resul
 /// `mopl generate FAMILY --objects N`: the scenario text, printed or written to `out`.
 pub fn generate(family: &str, objects: usize, out: Option<&Path>) -> Result<ExitCode, Failure> {
     let text = match family {
-        "mobile_blocked" => mopl_scenarios::generate::mobile_blocked(objects)?,
+        "mobile_blocked" => crate::generate::mobile_blocked(objects)?,
         other => {
             return Err(format!(
                 "unknown scene family `{other}`, expected `mobile_blocked`"

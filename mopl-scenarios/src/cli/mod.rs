@@ -1,26 +1,30 @@
-//! The parts of the `mopl` program: plan files, pictures, benchmark statistics and reports, and
-//! the subcommands that use them.
+//! The `mopl` program as a library (feature `cli`): [`main`] runs it with any registry, so a
+//! plugin crate's binary of a few lines is the whole program with every command and flag. Its
+//! parts: plan files, pictures, benchmark statistics and reports, and the subcommands that use
+//! them.
 
-pub mod bench;
-pub mod benchmarks;
-pub mod benchplot;
-pub mod boxplot;
-pub mod chart;
-pub mod commands;
-pub mod footprint;
-pub mod planfile;
-pub mod player;
-pub mod report;
-pub mod rmr_report;
-pub mod roadmap;
+mod args;
+mod bench;
+mod benchmarks;
+mod benchplot;
+mod boxplot;
+mod chart;
+mod commands;
+mod footprint;
+mod player;
+mod report;
+mod rmr_report;
+mod roadmap;
 #[cfg(feature = "rerun")]
-pub mod rrd;
-pub mod stats;
-pub mod svg;
+mod rrd;
+mod stats;
+mod svg;
+
+pub use args::{main, main_from};
 
 /// Writes a line to standard output, ignoring failures: a reader that closed the pipe early
 /// (`mopl plan … | head`) must not abort the command before it writes its files.
-pub fn write_line(args: std::fmt::Arguments) {
+pub(crate) fn write_line(args: std::fmt::Arguments) {
     use std::io::Write;
     let _ = writeln!(std::io::stdout().lock(), "{args}");
 }

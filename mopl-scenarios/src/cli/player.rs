@@ -4,7 +4,7 @@
 //! that move) and the project's own JavaScript (`player.js`, canvas 2-D, no library), so it
 //! needs nothing but a browser: no network, no files beside it.
 
-use mopl_core::{Config, Contact, Iso3, PrimitiveKind, Problem, Shape, Trajectory};
+use mopl_core::{Config, Contact, Iso3, Problem, Shape, Trajectory};
 use serde::Serialize;
 
 use super::chart::escape;
@@ -117,13 +117,10 @@ fn mesh(shapes: &[(Iso3, Shape)]) -> Mesh {
     m
 }
 
+/// The contact in words: its kind's name and the object's (`free`, `push package3`).
 fn describe(problem: &Problem, contact: &Contact) -> String {
-    let name = |i: usize| problem.objects.get(i).map_or("?", |o| o.name.as_str());
-    match contact {
-        Contact::Free => "free".into(),
-        Contact::Push { object } => format!("pushing {}", name(*object)),
-        Contact::Hold { object } => format!("holding {}", name(*object)),
-    }
+    let names: Vec<String> = problem.objects.iter().map(|o| o.name.clone()).collect();
+    contact.describe(&problem.contact_kinds, &names).to_string()
 }
 
 /// The configurations shown, with their time and segment: each segment's waypoints joined by
@@ -247,9 +244,10 @@ pub(crate) fn scene(problem: &Problem, plan: Option<&Trajectory>, title: &str) -
             .iter()
             .map(|s| SegmentInfo {
                 primitive: s.primitive.clone(),
-                kind: match s.kind {
-                    PrimitiveKind::Transit => "transit",
-                    PrimitiveKind::Transfer => "transfer",
+                // An object moving or not decides the path's colour.
+                kind: match problem.contact_kinds.get(s.contact.kind) {
+                    Some(k) if k.moves_object() => "transfer",
+                    _ => "transit",
                 },
                 contact: describe(problem, &s.contact),
             })
@@ -277,8 +275,8 @@ pub(crate) fn scene(problem: &Problem, plan: Option<&Trajectory>, title: &str) -
 
 #[cfg(test)]
 mod tests {
+    use crate::{Registry, load};
     use mopl_core::{Segment, Trajectory};
-    use mopl_scenarios::{Registry, load};
     use serde_json::Value;
 
     use super::*;
@@ -308,13 +306,7 @@ mod tests {
         let segments = (0..n)
             .map(|i| {
                 let (from, to) = if i % 2 == 0 { (&a, &b) } else { (&b, &a) };
-                Segment::line(
-                    "transit",
-                    PrimitiveKind::Transit,
-                    Contact::Free,
-                    from.clone(),
-                    to.clone(),
-                )
+                Segment::line("transit", Contact::FREE, from.clone(), to.clone())
             })
             .collect();
         Trajectory { segments }

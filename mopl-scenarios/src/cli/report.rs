@@ -1,6 +1,8 @@
-//! Benchmark results: the Table-I-style text table and the JSON report, both built from the
-//! `PlanStats` of the solved runs.
+//! Benchmark results: the text table and the JSON report, both built from the `PlanStats` of
+//! the solved runs. The figures every planner reports come first, then the planner's own
+//! extras, the applications of each contact kind and the segments of each primitive, by name.
 
+use std::collections::BTreeSet;
 use std::fmt::Write;
 
 use mopl_core::PlanStats;
@@ -8,79 +10,172 @@ use serde::Serialize;
 
 use super::stats::Summary;
 
-/// One row of the table: its label, its key in the JSON report, how to read it from a run's
-/// figures, and whether it is a count (printed without decimals).
+/// The rows of Table I of the MOPL paper that count contacts, by the kind mopl ships that each
+/// counts: a transit is an application of `free`, a push of `push`, a transfer of `hold`. The
+/// JSON report keeps these keys for every planner, beside its per-kind `contacts`.
+pub const TABLE_I_CONTACTS: [(&str, &str); 3] = [
+    ("transits", "free"),
+    ("pushes", "push"),
+    ("transfers", "hold"),
+];
+
+/// How a row reads its figure from one run.
+#[derive(Debug, Clone)]
+enum Figure {
+    /// A field every planner reports.
+    Common(fn(&PlanStats) -> f64),
+    /// A planner's extra, by name.
+    Extra(String),
+    /// Applications of a contact kind, by name.
+    Contact(String),
+    /// Segments of a primitive, by label.
+    Primitive(String),
+    /// The claimed cost.
+    Cost,
+}
+
+impl Figure {
+    fn of(&self, s: &PlanStats) -> f64 {
+        match self {
+            Figure::Common(get) => get(s),
+            Figure::Extra(name) => s.extra(name),
+            Figure::Contact(name) => s.contact_count(name) as f64,
+            Figure::Primitive(name) => s.primitives.get(name).copied().unwrap_or(0) as f64,
+            Figure::Cost => s.cost.unwrap_or(0.0),
+        }
+    }
+}
+
+/// One row of the table: its label, its key in the JSON report, its figure, and whether it is a
+/// count (printed without decimals) or optional (left out of the table when every run's is 0).
+#[derive(Debug, Clone)]
 pub struct Row {
     /// Printed label.
-    pub label: &'static str,
-    /// Key in the JSON report's `stats`.
-    pub key: &'static str,
-    /// The figure of one run.
-    pub get: fn(&PlanStats) -> f64,
+    pub label: String,
+    /// Key in the JSON report's `stats` (or in its `contacts` or `primitives`).
+    pub key: String,
+    figure: Figure,
     /// Counts print as integers where exact.
     pub count: bool,
-    /// Figures only some planners report (RMR*'s roadmap, query and cost): the table leaves
-    /// the row out when every run's is 0.
+    /// Left out of the text table when every run's is 0.
     pub optional: bool,
 }
 
-macro_rules! row {
-    ($label:expr, $field:ident, $count:expr) => {
-        Row {
-            label: $label,
-            key: stringify!($field),
-            get: |s| s.$field as f64,
-            count: $count,
-            optional: false,
-        }
-    };
+fn common(label: &str, key: &str, get: fn(&PlanStats) -> f64, count: bool) -> Row {
+    Row {
+        label: label.into(),
+        key: key.into(),
+        figure: Figure::Common(get),
+        count,
+        optional: false,
+    }
 }
 
-/// The rows, in the order of Table I of the paper.
-pub const ROWS: &[Row] = &[
-    row!("Total search time [s], thereof", total_s, false),
-    row!("  a) sampling [s]", sampling_s, false),
-    row!("  b) nearest neighbour [s]", nn_s, false),
-    row!("  c) propagate [s]", propagate_s, false),
-    row!("  d) connect [s]", connect_s, false),
-    row!("Inverse kinematics [s] (in a, c)", ik_s, false),
-    row!("Iterations", iterations, true),
-    row!("Edges of the trees", edges, true),
-    row!("Vertices of the trees", vertices, true),
-    row!("Collision checks, thereof", collision_checks, true),
-    row!("  in free space", collision_checks_free, true),
-    row!("Path vertices", path_vertices, true),
-    row!("Path length [m]", path_length_m, false),
-    row!("Transits", transits, true),
-    row!("Pushes", pushes, true),
-    row!("Transfers", transfers, true),
-    row!("Restarts", restarts, true),
-    Row {
-        optional: true,
-        ..row!("Roadmap [s] (RMR*)", roadmap_s, false)
-    },
-    Row {
-        optional: true,
-        ..row!("Query [s] (RMR*)", query_s, false)
-    },
-    Row {
-        label: "Cost (RMR*, PTR)",
-        key: "cost",
-        get: |s| s.cost.unwrap_or(0.0),
+/// The rows for a set of runs: the common figures, the Table I contact keys, every extra,
+/// contact kind and primitive any of `runs` reports, and the cost when one is claimed.
+pub fn rows(runs: &[&PlanStats]) -> Vec<Row> {
+    let mut rows = vec![common("Total time [s]", "total_s", |s| s.total_s, false)];
+    let extras: BTreeSet<&String> = runs.iter().flat_map(|s| s.extras.keys()).collect();
+    let extra = |name: &String| Row {
+        label: format!("  {name}"),
+        key: name.clone(),
+        figure: Figure::Extra(name.clone()),
+        count: !name.ends_with("_s"),
+        optional: false,
+    };
+    // The planner's time split under the total; its other extras after the counts.
+    rows.extend(
+        extras
+            .iter()
+            .filter(|n| n.ends_with("_s"))
+            .map(|n| extra(n)),
+    );
+    rows.extend([
+        common("Inverse kinematics [s]", "ik_s", |s| s.ik_s, false),
+        common("Iterations", "iterations", |s| s.iterations as f64, true),
+        common("Edges", "edges", |s| s.edges as f64, true),
+        common("Vertices", "vertices", |s| s.vertices as f64, true),
+        common(
+            "Collision checks, thereof",
+            "collision_checks",
+            |s| s.collision_checks as f64,
+            true,
+        ),
+        common(
+            "  in free space",
+            "collision_checks_free",
+            |s| s.collision_checks_free as f64,
+            true,
+        ),
+        common(
+            "Path vertices",
+            "path_vertices",
+            |s| s.path_vertices as f64,
+            true,
+        ),
+        common(
+            "Path length [m]",
+            "path_length_m",
+            |s| s.path_length_m,
+            false,
+        ),
+    ]);
+    let contacts: BTreeSet<&String> = runs.iter().flat_map(|s| s.contacts.keys()).collect();
+    rows.extend(contacts.into_iter().map(|k| Row {
+        label: format!("Contacts `{k}`"),
+        key: k.clone(),
+        figure: Figure::Contact(k.clone()),
+        count: true,
+        optional: false,
+    }));
+    let primitives: BTreeSet<&String> = runs.iter().flat_map(|s| s.primitives.keys()).collect();
+    rows.extend(primitives.into_iter().map(|k| Row {
+        label: format!("Segments of `{k}`"),
+        key: k.clone(),
+        figure: Figure::Primitive(k.clone()),
+        count: true,
+        optional: false,
+    }));
+    rows.extend(
+        extras
+            .iter()
+            .filter(|n| !n.ends_with("_s"))
+            .map(|n| extra(n)),
+    );
+    rows.push(Row {
+        label: "Cost".into(),
+        key: "cost".into(),
+        figure: Figure::Cost,
         count: false,
         optional: true,
-    },
-];
+    });
+    rows
+}
 
-/// The `stats` object of the JSON report: one summary per row, keyed as the `PlanStats` fields,
-/// in table order.
-#[derive(Debug, Clone, PartialEq)]
-pub struct StatsSummaries(pub Vec<(&'static str, Summary)>);
+/// The `stats` object of the JSON report: one summary per figure, in table order, flat for
+/// the common figures, extras, the Table I contact keys and the cost; nested under `contacts`
+/// and `primitives` for those.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct StatsSummaries {
+    /// Flat figures, in table order.
+    pub flat: Vec<(String, Summary)>,
+    /// Per contact kind.
+    pub contacts: Vec<(String, Summary)>,
+    /// Per primitive label.
+    pub primitives: Vec<(String, Summary)>,
+}
 
-impl StatsSummaries {
-    /// The summary under `key`.
-    pub fn get(&self, key: &str) -> Option<&Summary> {
-        self.0.iter().find(|(k, _)| *k == key).map(|(_, s)| s)
+/// A list of (key, summary) as a JSON object in list order.
+struct Ordered<'a>(&'a [(String, Summary)]);
+
+impl Serialize for Ordered<'_> {
+    fn serialize<S: serde::Serializer>(&self, ser: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut m = ser.serialize_map(Some(self.0.len()))?;
+        for (k, v) in self.0 {
+            m.serialize_entry(k, v)?;
+        }
+        m.end()
     }
 }
 
@@ -88,24 +183,37 @@ impl Serialize for StatsSummaries {
     fn serialize<S: serde::Serializer>(&self, ser: S) -> Result<S::Ok, S::Error> {
         // A map rather than serde_json's own (sorted) one, so the file reads in table order.
         use serde::ser::SerializeMap;
-        let mut m = ser.serialize_map(Some(self.0.len()))?;
-        for (k, v) in &self.0 {
+        let mut m = ser.serialize_map(Some(self.flat.len() + 2))?;
+        for (k, v) in &self.flat {
             m.serialize_entry(k, v)?;
         }
+        m.serialize_entry("contacts", &Ordered(&self.contacts))?;
+        m.serialize_entry("primitives", &Ordered(&self.primitives))?;
         m.end()
     }
 }
 
-/// Summaries of every row over the solved runs' figures.
-pub fn summaries(solved: &[&PlanStats]) -> StatsSummaries {
-    StatsSummaries(
-        ROWS.iter()
-            .map(|r| {
-                let values: Vec<f64> = solved.iter().map(|s| (r.get)(s)).collect();
-                (r.key, Summary::of(&values))
-            })
-            .collect(),
-    )
+/// Summaries of every row of `rows` over the solved runs' figures (the Table I contact keys
+/// included).
+pub fn summaries(rows: &[Row], solved: &[&PlanStats]) -> StatsSummaries {
+    let summary = |f: &dyn Fn(&PlanStats) -> f64| {
+        let values: Vec<f64> = solved.iter().map(|s| f(s)).collect();
+        Summary::of(&values)
+    };
+    let mut out = StatsSummaries::default();
+    for r in rows {
+        let s = summary(&|p| r.figure.of(p));
+        match r.figure {
+            Figure::Contact(_) => out.contacts.push((r.key.clone(), s)),
+            Figure::Primitive(_) => out.primitives.push((r.key.clone(), s)),
+            _ => out.flat.push((r.key.clone(), s)),
+        }
+    }
+    for (key, kind) in TABLE_I_CONTACTS {
+        let s = summary(&|p| p.contact_count(kind) as f64);
+        out.flat.push((key.into(), s));
+    }
+    out
 }
 
 /// The JSON report of a benchmark.
@@ -135,6 +243,9 @@ pub struct BenchReport {
     pub seed0: u64,
     /// Summary per figure over the solved runs (all 0 when none was solved).
     pub stats: StatsSummaries,
+    /// The rows of the text table, for [`table`].
+    #[serde(skip)]
+    pub rows: Vec<Row>,
 }
 
 fn number(v: f64, count: bool) -> String {
@@ -187,24 +298,39 @@ pub fn table(report: &BenchReport, failures: &[(&str, usize)]) -> String {
         s.push_str("No run was solved, so there are no figures.\n");
         return s;
     }
-    let label_w = ROWS.iter().map(|r| r.label.len()).max().unwrap_or(0);
+    let label_w = report
+        .rows
+        .iter()
+        .map(|r| r.label.chars().count())
+        .max()
+        .unwrap_or(0);
     let _ = writeln!(
         s,
         "{:label_w$}  {:>12} {:>12} {:>12} {:>12} {:>12}",
         "over solved runs", "mean", "std", "median", "min", "max"
     );
-    for r in ROWS {
-        let Some(m) = report.stats.get(r.key) else {
+    let find = |r: &Row| {
+        let list = match r.figure {
+            Figure::Contact(_) => &report.stats.contacts,
+            Figure::Primitive(_) => &report.stats.primitives,
+            _ => &report.stats.flat,
+        };
+        list.iter().find(|(k, _)| *k == r.key).map(|(_, s)| s)
+    };
+    for r in &report.rows {
+        let Some(m) = find(r) else {
             continue;
         };
         if r.optional && m.max == 0.0 && m.min == 0.0 {
             continue;
         }
+        let pad = label_w - r.label.chars().count();
         // Mean and std of counts are not counts; median, min and max of them are (nearly).
         let _ = writeln!(
             s,
-            "{:label_w$}  {:>12} {:>12} {:>12} {:>12} {:>12}",
+            "{}{:pad$}  {:>12} {:>12} {:>12} {:>12} {:>12}",
             r.label,
+            "",
             number(m.mean, false),
             number(m.std, false),
             number(m.median, r.count),
@@ -212,7 +338,6 @@ pub fn table(report: &BenchReport, failures: &[(&str, usize)]) -> String {
             number(m.max, r.count),
         );
     }
-    s.push_str("IK time is spent inside sampling and propagate; it is not part of the split.\n");
     s
 }
 
@@ -220,70 +345,66 @@ pub fn table(report: &BenchReport, failures: &[(&str, usize)]) -> String {
 mod tests {
     use super::*;
 
-    #[test]
-    fn keys_are_the_plan_stats_fields() {
-        let v = serde_json::to_value(PlanStats::default()).unwrap();
-        let fields: Vec<&String> = v.as_object().unwrap().keys().collect();
-        assert_eq!(fields.len(), ROWS.len());
-        for r in ROWS {
-            assert!(v.get(r.key).is_some(), "{} is not a PlanStats field", r.key);
+    fn stats(total: f64, iterations: u64, contacts: &[(&str, u64)]) -> PlanStats {
+        PlanStats {
+            total_s: total,
+            iterations,
+            contacts: contacts.iter().map(|(k, n)| (k.to_string(), *n)).collect(),
+            primitives: [("push".to_string(), 2)].into(),
+            extras: [("nn_s".to_string(), 0.5), ("restarts".to_string(), 1.0)].into(),
+            ..Default::default()
         }
     }
 
-    #[test]
-    fn table_has_every_row() {
-        let a = PlanStats {
-            total_s: 1.0,
-            iterations: 10,
-            ..Default::default()
-        };
-        let b = PlanStats {
-            total_s: 3.0,
-            iterations: 20,
-            ..Default::default()
-        };
-        let solved = [&a, &b];
-        let report = BenchReport {
+    fn report(solved: &[&PlanStats]) -> BenchReport {
+        let rows = rows(solved);
+        BenchReport {
             scenario: "s".into(),
             objects: 1,
             planner: "p".into(),
             runs: 3,
-            solved: 2,
-            success_rate: 2.0 / 3.0,
+            solved: solved.len(),
+            success_rate: solved.len() as f64 / 3.0,
             invalid: 0,
             timeout_s: 60.0,
             threads: 2,
             jobs: 2,
             seed0: 1,
-            stats: summaries(&solved),
-        };
-        let t = table(&report, &[("timed out", 1), ("hit the vertex cap", 0)]);
-        for r in ROWS {
-            // Rows of figures no run reported (RMR*'s, here) are left out.
-            assert_eq!(t.contains(r.label), !r.optional, "{}", r.label);
+            stats: summaries(&rows, solved),
+            rows,
         }
-        let rmr = PlanStats {
-            roadmap_s: 2.0,
-            cost: Some(12.5),
-            ..a.clone()
-        };
-        let with = BenchReport {
-            stats: summaries(&[&rmr, &rmr]),
-            ..report.clone()
-        };
-        let t2 = table(&with, &[]);
-        assert!(
-            t2.contains("Roadmap [s] (RMR*)") && t2.contains("Cost (RMR*, PTR)"),
-            "{t2}"
+    }
+
+    #[test]
+    fn every_figure_has_a_row_and_a_key() {
+        let (a, b) = (
+            stats(1.0, 10, &[("free", 2), ("tow", 1)]),
+            stats(3.0, 20, &[("free", 4), ("push", 3)]),
         );
-        assert!(!t2.contains("Query [s]"), "{t2}");
+        let r = report(&[&a, &b]);
+        let t = table(&r, &[("timed out", 1), ("hit the vertex cap", 0)]);
+        for row in &r.rows {
+            // The cost is left out where no run claims one.
+            assert_eq!(t.contains(&row.label), !row.optional, "{}", row.label);
+        }
+        assert!(
+            t.contains("Contacts `tow`") && t.contains("  nn_s") && t.contains("restarts"),
+            "{t}"
+        );
         assert!(t.contains("66.7 % (2 of 3); 1 timed out\n"), "{t}");
         assert!(!t.contains("vertex cap"));
-        let json = serde_json::to_value(&report).unwrap();
+        let json = serde_json::to_value(&r).unwrap();
         assert_eq!(json["stats"]["total_s"]["mean"], 2.0);
         assert_eq!(json["stats"]["iterations"]["median"], 15.0);
+        assert_eq!(json["stats"]["nn_s"]["mean"], 0.5);
+        // The Table I keys, from the kinds they count.
+        assert_eq!(json["stats"]["transits"]["mean"], 3.0);
+        assert_eq!(json["stats"]["pushes"]["mean"], 1.5);
+        assert_eq!(json["stats"]["transfers"]["mean"], 0.0);
+        assert_eq!(json["stats"]["contacts"]["tow"]["mean"], 0.5);
+        assert_eq!(json["stats"]["primitives"]["push"]["max"], 2.0);
         // The file lists the figures in table order, not sorted.
-        let text = serde_json::to_string(&report).unwrap();
+        let text = serde_json::to_string(&r).unwrap();
         assert!(text.find("\"total_s\"").unwrap() < text.find("\"collision_checks\"").unwrap());
         for k in [
             "scenario",
@@ -301,5 +422,11 @@ mod tests {
         ] {
             assert!(json.get(k).is_some(), "{k}");
         }
+        let with_cost = PlanStats {
+            cost: Some(12.5),
+            ..a.clone()
+        };
+        let t2 = table(&report(&[&with_cost, &with_cost]), &[]);
+        assert!(t2.contains("Cost"), "{t2}");
     }
 }

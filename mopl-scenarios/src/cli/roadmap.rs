@@ -6,20 +6,28 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use mopl_core::Planner;
-use mopl_scenarios::roadmap_file::write_roadmap;
 
 use super::commands::{Failure, Loaded};
+use crate::Registry;
 use crate::cli::say;
+use crate::roadmap_file::write_roadmap;
 
 /// `mopl roadmap SCENARIO --seed N --out FILE`.
-pub fn build(scenario: &str, seed: u64, out: &Path) -> Result<ExitCode, Failure> {
-    let loaded = Loaded::new(scenario)?;
+pub fn build(
+    registry: &Registry,
+    scenario: &str,
+    seed: u64,
+    out: &Path,
+) -> Result<ExitCode, Failure> {
+    let loaded = Loaded::new(registry, scenario)?;
     let rmr = loaded.rmr_star()?;
     let built = loaded.build()?;
     rmr.check(&built.problem)
         .map_err(|e| format!("{}: planner: {e}", loaded.scenario.origin()))?;
     let started = Instant::now();
-    let roadmap = rmr.build_roadmap(&built.problem, seed)?;
+    let roadmap = rmr
+        .build_roadmap(&built.problem, seed)
+        .map_err(|e| format!("{}: planner: {e}", loaded.scenario.origin()))?;
     let took = started.elapsed().as_secs_f64();
     let edges: usize = roadmap.neighbours.iter().map(Vec::len).sum::<usize>() / 2;
     say!(

@@ -115,7 +115,7 @@ pub fn record(scene: &Data, path: &Path) -> Result<(), String> {
 
 #[cfg(test)]
 mod tests {
-    use mopl_scenarios::{Registry, load};
+    use crate::{Registry, load};
 
     use super::*;
 

@@ -287,9 +287,9 @@ fn draw(problem: &Problem, plan: Option<&Trajectory>, turn: Option<Iso3>) -> Str
     // One <path> per segment: the test and readers count on it. Transits first, so a transit
     // that retraces a push does not hide it.
     let (transits, contacts): (Vec<_>, Vec<_>) =
-        paths.iter().partition(|(c, _)| *c == Contact::Free);
+        paths.iter().partition(|(c, _)| c.object.is_none());
     for (contact, pts) in transits.into_iter().chain(contacts) {
-        let colour = if *contact == Contact::Free {
+        let colour = if contact.object.is_none() {
             TRANSIT
         } else {
             TRANSFER
@@ -424,7 +424,9 @@ mod tests {
 
     use mopl_core::goal::{Goal, ObjectGoal};
     use mopl_core::problem::ProblemParts;
-    use mopl_core::{Config, Object, ObjectPose, PrimitiveKind, Segment, Shape, Support, Vec3};
+    use mopl_core::{
+        Config, ContactKind, ContactKinds, Object, ObjectPose, Segment, Shape, Support, Vec3,
+    };
     use mopl_robots::planar::{PlanarBase, PlanarBaseParams};
 
     use super::*;
@@ -470,6 +472,8 @@ mod tests {
             }],
             sampling_box: None,
             primitives: vec![],
+            contact_kinds: ContactKinds::new([ContactKind::push()]).unwrap(),
+            labels: vec!["transit".into(), "push".into()],
             start: Config {
                 robot: vec![1.9, 1.9],
                 objects: vec![
@@ -498,24 +502,16 @@ mod tests {
         d.robot = vec![0.0, 0.0];
         Trajectory {
             segments: vec![
-                Segment::line(
-                    "transit",
-                    PrimitiveKind::Transit,
-                    Contact::Free,
-                    a,
-                    b.clone(),
-                ),
+                Segment::line("transit", Contact::FREE, a, b.clone()),
                 Segment::line(
                     "push",
-                    PrimitiveKind::Transfer,
-                    Contact::Push { object: 0 },
+                    Contact::with(p.contact_kinds.id("push").unwrap(), 0),
                     b.clone(),
                     c.clone(),
                 ),
                 Segment {
                     primitive: "transit".into(),
-                    kind: PrimitiveKind::Transit,
-                    contact: Contact::Free,
+                    contact: Contact::FREE,
                     waypoints: vec![c, b, d],
                 },
             ],
