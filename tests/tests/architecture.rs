@@ -248,3 +248,51 @@ fn no_file_names_an_absolute_path_of_a_machine() {
     assert!(scanned >= 40, "only {scanned} files scanned");
     assert!(found.is_empty(), "absolute paths: {found:#?}");
 }
+
+/// The example plugin crates stand for crates written outside mopl: no workspace crate may
+/// name what they add, or the plugin story would hold only because mopl knows the plugin.
+#[test]
+fn no_workspace_crate_names_an_example_plugin() {
+    // Built at run time, so that this file does not contain what it looks for.
+    let (pull, sidestep) = (["pu", "ll"].concat(), ["side", "step"].concat());
+    let needles = [
+        format!("\"{pull}\""),
+        format!("\"{sidestep}\""),
+        format!("mopl_{pull}"),
+        format!("mopl_{sidestep}"),
+        format!("{}Params", ["Pu", "ll"].concat()),
+        format!("{}Params", ["Side", "step"].concat()),
+    ];
+    // The needles are what the examples register and export.
+    let example = |dir: &str, file: &str| {
+        std::fs::read_to_string(repo_root().join("examples").join(dir).join(file)).unwrap()
+    };
+    for (dir, n) in [(&pull, &needles[0]), (&sidestep, &needles[1])] {
+        assert!(
+            example(dir, "src/lib.rs").contains(n.as_str()),
+            "{dir}: {n}"
+        );
+    }
+    let mut scanned = 0;
+    let mut found = Vec::new();
+    for name in CRATES.iter().copied().chain(["tests"]) {
+        for f in files_under(&repo_root().join(name)) {
+            let text_kind = f
+                .extension()
+                .and_then(|e| e.to_str())
+                .is_some_and(|e| ["rs", "ron", "toml"].contains(&e));
+            if !text_kind {
+                continue;
+            }
+            let text = std::fs::read_to_string(&f).unwrap();
+            scanned += 1;
+            for n in &needles {
+                if text.contains(n.as_str()) {
+                    found.push(format!("{} names {n}", f.display()));
+                }
+            }
+        }
+    }
+    assert!(scanned >= 40, "only {scanned} files scanned");
+    assert!(found.is_empty(), "{found:#?}");
+}
