@@ -8,6 +8,7 @@
 
 pub mod error;
 pub mod ik;
+pub mod limits;
 pub mod mesh;
 pub mod planar;
 pub mod serial;

@@ -96,8 +96,8 @@ pub fn load(path: &Path, scale: [f64; 3]) -> Result<Mesh, String> {
 }
 
 fn read_stl(path: &Path) -> Result<Mesh, String> {
-    let file = std::fs::File::open(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let stl = stl_io::read_stl(&mut std::io::BufReader::new(file))
+    let bytes = crate::limits::read_bounded(path, crate::limits::MAX_MESH_BYTES, "mesh file")?;
+    let stl = stl_io::read_stl(&mut std::io::Cursor::new(bytes))
         .map_err(|e| format!("{}: not a readable STL file: {e}", path.display()))?;
     Ok(Mesh {
         points: stl
@@ -116,6 +116,13 @@ fn read_stl(path: &Path) -> Result<Mesh, String> {
 fn read_obj(path: &Path) -> Result<Mesh, String> {
     if !path.is_file() {
         return Err(format!("{}: no such file", path.display()));
+    }
+    let max = crate::limits::MAX_MESH_BYTES;
+    if std::fs::metadata(path).is_ok_and(|m| m.len() > max) {
+        return Err(format!(
+            "{}: the mesh file is larger than the {max} bytes a mesh file may have",
+            path.display()
+        ));
     }
     // Materials do not matter for collision; a missing .mtl file is no error.
     let (models, _materials) = tobj::load_obj(path, &tobj::GPU_LOAD_OPTIONS)

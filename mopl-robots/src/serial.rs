@@ -293,9 +293,14 @@ impl SerialChain {
         path: &Path,
         params: SerialChainParams,
     ) -> Result<SerialChain, RobotError> {
-        let text = std::fs::read_to_string(path).map_err(|e| RobotError::MissingFile {
+        let bytes = crate::limits::read_bounded(path, crate::limits::MAX_URDF_BYTES, "URDF file")
+            .map_err(|reason| RobotError::MissingFile {
             path: path.to_path_buf(),
-            reason: e.to_string(),
+            reason,
+        })?;
+        let text = String::from_utf8(bytes).map_err(|e| RobotError::MissingFile {
+            path: path.to_path_buf(),
+            reason: format!("not UTF-8 text: {e}"),
         })?;
         SerialChain::from_urdf_str(&text, path.parent(), params).map_err(|e| RobotError::InFile {
             path: path.to_path_buf(),
@@ -316,6 +321,15 @@ impl SerialChain {
                 "limit_margin must be a finite fraction of at least 0, not {}",
                 params.limit_margin
             )));
+        }
+        // Before any parser recurses into the text: a hostile file must not exhaust the stack.
+        if let Some(offset) = crate::limits::xml_too_deep(text, crate::limits::MAX_URDF_DEPTH) {
+            return Err(RobotError::UrdfParse {
+                reason: format!(
+                    "elements nest deeper than the {} levels a URDF may nest (at byte {offset})",
+                    crate::limits::MAX_URDF_DEPTH
+                ),
+            });
         }
         check_joint_types(text)?;
         let urdf = urdf_rs::read_from_string(text).map_err(|e| RobotError::UrdfParse {

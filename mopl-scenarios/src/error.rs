@@ -115,6 +115,9 @@ pub enum ScenarioError {
         /// What the core found.
         source: CoreError,
     },
+    /// The scenario file is larger than a scenario may be.
+    #[error("{0}")]
+    Limit(crate::limits::LimitError),
     /// The scenario file could not be read.
     #[error("{}: cannot read the scenario file: {source}", .path.display())]
     Read {
@@ -144,7 +147,9 @@ impl ScenarioError {
             | ScenarioError::Invalid { at, .. }
             | ScenarioError::Plugin { at, .. }
             | ScenarioError::Problem { at, .. } => Some(at),
-            ScenarioError::Read { .. } | ScenarioError::NotFound { .. } => None,
+            ScenarioError::Read { .. }
+            | ScenarioError::NotFound { .. }
+            | ScenarioError::Limit(_) => None,
         }
     }
 }

@@ -28,6 +28,7 @@ pub mod bundled;
 pub mod conformance;
 pub mod error;
 pub mod generate;
+pub mod limits;
 pub mod planfile;
 pub mod registry;
 #[cfg(feature = "defaults")]

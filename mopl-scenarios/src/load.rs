@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use ron::extensions::Extensions;
 
 use crate::error::{Location, ScenarioError};
+use crate::limits::{MAX_SCENARIO_BYTES, MAX_SCENARIO_DEPTH, ron_too_deep};
 use crate::locate::{Outline, line_col, offset_of_position, runaway_string, skip_blank, token_at};
 use crate::spec::ScenarioSpec;
 use crate::suggest::nearest;
@@ -68,6 +69,21 @@ impl Scenario {
 }
 
 fn parse<'t>(text: &'t str, origin: &str) -> Result<ScenarioSpec<'t>, ScenarioError> {
+    // Before any parser recurses into the text: a hostile file must not exhaust the stack.
+    if let Some(offset) = ron_too_deep(text, MAX_SCENARIO_DEPTH) {
+        let (line, column) = line_col(text, offset);
+        return Err(ScenarioError::Parse {
+            at: Box::new(Location {
+                origin: origin.to_owned(),
+                line,
+                column,
+                path: String::new(),
+            }),
+            message: format!(
+                "brackets nest deeper than the {MAX_SCENARIO_DEPTH} levels a scenario may nest"
+            ),
+        });
+    }
     ron_options().from_str(text).map_err(|e| {
         Source::new(text, origin).ron_error(offset_of_position(text, e.span.start), &e.code)
     })
@@ -92,16 +108,16 @@ pub fn load_str(
 
 /// Reads and parses a scenario file; relative references in it resolve against its directory.
 pub fn load_path(path: &Path) -> Result<Scenario, ScenarioError> {
-    let text = std::fs::read_to_string(path).map_err(|source| {
-        if source.kind() == std::io::ErrorKind::NotFound {
-            not_found(path)
-        } else {
-            ScenarioError::Read {
+    let text = crate::limits::read_text(path, MAX_SCENARIO_BYTES, "scenario file").map_err(
+        |e| match e {
+            Ok(limit) => ScenarioError::Limit(limit),
+            Err(source) if source.kind() == std::io::ErrorKind::NotFound => not_found(path),
+            Err(source) => ScenarioError::Read {
                 path: path.to_path_buf(),
                 source,
-            }
-        }
-    })?;
+            },
+        },
+    )?;
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),

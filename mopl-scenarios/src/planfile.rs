@@ -5,7 +5,6 @@
 //! machine load or thread count; determinism tests compare these files.
 
 use std::fmt;
-use std::io::Read;
 use std::path::{Path, PathBuf};
 
 use mopl_core::{Config, Contact, ContactKinds, Segment, Trajectory};
@@ -15,8 +14,8 @@ use serde::{Deserialize, Serialize};
 pub const FORMAT: &str = "mopl-plan/2";
 /// The first format, whose contacts were `Free`, `Push` and `Hold`; still read.
 pub const FORMAT_1: &str = "mopl-plan/1";
-/// Largest plan file read (bytes): plans of real tasks are a few MB.
-pub const MAX_BYTES: u64 = 256 << 20;
+/// Largest plan file read (bytes).
+pub const MAX_BYTES: u64 = crate::limits::MAX_PLAN_BYTES;
 
 /// What a plan file holds.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -232,22 +231,16 @@ impl PlanFile {
 
     /// Reads and parses a plan file of at most [`MAX_BYTES`].
     pub fn read(path: &Path) -> Result<PlanFile, PlanFileError> {
-        let io = |error| PlanFileError::Io {
-            path: path.to_owned(),
-            error,
-        };
-        let file = std::fs::File::open(path).map_err(io)?;
-        let mut text = String::new();
-        file.take(MAX_BYTES + 1)
-            .read_to_string(&mut text)
-            .map_err(io)?;
-        if text.len() as u64 > MAX_BYTES {
-            let bytes = std::fs::metadata(path).map_or(text.len() as u64, |m| m.len());
-            return Err(PlanFileError::TooLarge {
+        let text = crate::limits::read_text(path, MAX_BYTES, "plan file").map_err(|e| match e {
+            Ok(_) => PlanFileError::TooLarge {
                 path: path.to_owned(),
-                bytes,
-            });
-        }
+                bytes: std::fs::metadata(path).map_or(MAX_BYTES + 1, |m| m.len()),
+            },
+            Err(error) => PlanFileError::Io {
+                path: path.to_owned(),
+                error,
+            },
+        })?;
         PlanFile::from_json(&text, path)
     }
 

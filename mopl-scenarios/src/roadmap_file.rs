@@ -56,8 +56,11 @@ pub fn write_roadmap(roadmap: &Roadmap, path: &Path) -> Result<(), String> {
 /// Reads the roadmap in `path`; errors name the file, and the line and column where the
 /// content is at fault.
 pub fn read_roadmap(path: &Path) -> Result<Roadmap, String> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("{}: cannot read the roadmap: {e}", path.display()))?;
+    let text = crate::limits::read_text(path, crate::limits::MAX_ROADMAP_BYTES, "roadmap file")
+        .map_err(|e| match e {
+            Ok(limit) => limit.to_string(),
+            Err(e) => format!("{}: cannot read the roadmap: {e}", path.display()),
+        })?;
     let at = |e: serde_json::Error| {
         format!(
             "{}:{}:{}: not a roadmap file: {e}",

@@ -215,8 +215,21 @@ pub fn main(registry: Registry) -> ExitCode {
     main_from(registry, std::env::args_os())
 }
 
-/// As [`main`], with the arguments given (the first is the program's name).
+/// As [`main`], with the arguments given (the first is the program's name). Exit status 0, 1
+/// or 2 and nothing else: a panic, which is a bug, is reported as one and exits 2.
 pub fn main_from(registry: Registry, args: impl IntoIterator<Item = OsString>) -> ExitCode {
+    let args: Vec<OsString> = args.into_iter().collect();
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run(registry, args))) {
+        Ok(code) => code,
+        Err(_) => {
+            // The panic hook has printed the message and where it happened.
+            eprintln!("mopl: internal error (a bug in mopl or a plugin; please report it)");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn run(registry: Registry, args: Vec<OsString>) -> ExitCode {
     let args = match Args::try_parse_from(args) {
         Ok(a) => a,
         Err(e) => {

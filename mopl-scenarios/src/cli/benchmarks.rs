@@ -146,8 +146,11 @@ pub(super) struct Report {
 
 impl Report {
     pub(super) fn read(path: &Path) -> Result<Report, Failure> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| format!("{}: cannot read the report: {e}", path.display()))?;
+        let max = crate::limits::MAX_REPORT_BYTES;
+        let text = crate::limits::read_text(path, max, "report").map_err(|e| match e {
+            Ok(limit) => limit.to_string(),
+            Err(e) => format!("{}: cannot read the report: {e}", path.display()),
+        })?;
         let json: Value = serde_json::from_str(&text)
             .map_err(|e| format!("{}: not a `mopl bench --json` report: {e}", path.display()))?;
         Ok(Report {
