@@ -115,7 +115,8 @@ pub trait Robot: Send + Sync + Debug {
     fn link_poses(&self, q: &[f64], out: &mut [Iso3]);
     /// World pose of the tool frame (the grasp or contact centre).
     fn tool_pose(&self, q: &[f64]) -> Iso3;
-    /// The links that make up the end effector: the only ones allowed to touch a pushed object.
+    /// The links that make up the end effector: the only ones allowed to touch the object in
+    /// contact, and those a contact kind's touch rule measures.
     fn tool_links(&self) -> &[usize];
     /// An upper bound on how far any point of any link travels along the straight joint-space
     /// motion from `a` to `b`. Continuous collision checking rests on it, so it must never be
