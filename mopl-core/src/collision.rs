@@ -373,11 +373,11 @@ pub struct CheckScope<'a> {
     /// Pairs that are allowed to touch (for example the hand and a pushed object).
     pub allowed: &'a [(BodyId, BodyId)],
     /// Test only this object's pairs — with the links and, when `moving_objects` counts it as
-    /// moving, with the obstacles and the other objects — for a robot known to be free of
-    /// everything else (RMR*'s shared roadmap is checked once without the object). An object
-    /// at rest is tested against the links alone: its pose is fixed, and where it rests was
-    /// checked when it was placed (it rests 1 mm above its support, which would make every
-    /// clearance tiny).
+    /// moving, with the obstacles and the other objects — for a robot configuration already
+    /// known to be free of everything else (a motion checked once without the object, then
+    /// against each of its poses). An object at rest is tested against the links alone: its
+    /// pose is fixed, and where it rests was checked when it was placed (an object resting just
+    /// above its support would make every clearance tiny).
     pub only_object: Option<usize>,
 }
 

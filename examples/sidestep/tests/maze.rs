@@ -154,3 +154,14 @@ fn bad_parameters_point_into_the_file() {
     assert_eq!((loc.origin.as_str(), loc.line), ("maze.ron", line));
     assert!(e.to_string().contains("unknown variant `Sideways`"), "{e}");
 }
+
+#[test]
+fn the_plugin_obeys_the_conformance_laws() {
+    use mopl_scenarios::PluginKind;
+    use mopl_scenarios::conformance::{Case, Options, check};
+    let scenario = load_path(&maze_path()).unwrap();
+    let opts = Options::default().only(&[(PluginKind::Primitive, mopl_sidestep::KIND)]);
+    let report = check(&registry(), &[Case::new(&scenario)], &opts);
+    assert!(report.failures.is_empty(), "{:#?}", report.failures);
+    assert!(report.exercised(PluginKind::Primitive, mopl_sidestep::KIND));
+}
