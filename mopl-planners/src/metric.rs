@@ -146,14 +146,14 @@ impl SummedMetric {
     }
 
     /// Of the approaches to moving an object from `a` to `b`, the one whose start is nearest
-    /// to `c`: its squared distance from `c`, its start and its end.
-    fn nearest_approach(&self, a: &ObjectPose, b: &ObjectPose, c: &Vec3) -> (f64, Vec3, Vec3) {
-        let mut best = (f64::INFINITY, Vec3::zeros(), Vec3::zeros());
+    /// to `c` (as a distance ahead of the object) and that start's squared distance from `c`.
+    /// For several approaches; `distance` measures a single one inline.
+    fn nearest_approach(&self, a: &ObjectPose, b: &ObjectPose, c: &Vec3) -> (f64, f64) {
+        let mut best = (f64::INFINITY, self.approaches[0]);
         for &ahead in &self.approaches {
-            let (from, to) = approach_points(a, b, ahead);
-            let d = (from - c).norm_squared();
+            let d = (approach_points(a, b, ahead).0 - c).norm_squared();
             if d < best.0 {
-                best = (d, from, to);
+                best = (d, ahead);
             }
         }
         best
@@ -163,6 +163,7 @@ impl SummedMetric {
 /// Where the tool is while moving an object from `a` to `b`: at the start and at the end, the
 /// approach distance `ahead` of the object's centre along the motion (the horizontal direction;
 /// a vertical or zero motion leaves the centre; negative is behind).
+#[inline]
 fn approach_points(a: &ObjectPose, b: &ObjectPose, ahead: f64) -> (Vec3, Vec3) {
     let (pa, pb) = (a.position().coords, b.position().coords);
     let d = Vec3::new(pb.x - pa.x, pb.y - pa.y, 0.0);
@@ -183,6 +184,40 @@ impl Metric for SummedMetric {
     }
 
     fn distance(&self, v: VertexView, q: &Query) -> f64 {
+        // Compiled twice: one approach, the common case, keeps the tour as lean as it can be
+        // (this runs for every vertex measured).
+        match self.approaches[..] {
+            [first] => self.measure::<false>(v, q, first),
+            _ => self.measure::<true>(v, q, self.approaches[0]),
+        }
+    }
+
+    fn bounds(&self) -> Option<&dyn MetricBounds> {
+        Some(self)
+    }
+
+    /// With `approach: FromPrimitives`, the approach points of the problem's transfer
+    /// primitives.
+    fn prepare(&mut self, problem: &Problem) {
+        if self.p.approach == ApproachParams::FromPrimitives {
+            let mut approaches: Vec<f64> = problem
+                .primitives
+                .iter()
+                .filter(|p| p.kind() == PrimitiveKind::Transfer)
+                .map(|p| p.approach().map_or(0.0, |a| a.ahead))
+                .collect();
+            approaches.dedup();
+            if !approaches.is_empty() {
+                self.approaches = approaches;
+            }
+        }
+    }
+}
+
+impl SummedMetric {
+    /// ρ with the approaches `first` and, when `SEVERAL`, the others.
+    #[inline(always)]
+    fn measure<const SEVERAL: bool>(&self, v: VertexView, q: &Query, first: f64) -> f64 {
         let s = &q.sample;
         let tol = self.p.same_pose_tolerance;
         // First pass: which objects move (indices only, so the common "nothing moves" case
@@ -228,6 +263,7 @@ impl Metric for SummedMetric {
         // The ESP's tour: from the tool to the approach point of the nearest object still to
         // move, move it to its target, continue from there; finally travel to the target robot
         // pose.
+        let several = SEVERAL;
         let mut cost = rest;
         let mut cur: Option<Vec3> = start_tool.map(|t| t.translation.vector);
         let todo = &mut moved[..n];
@@ -237,7 +273,11 @@ impl Metric for SummedMetric {
                 let mut best = f64::INFINITY;
                 for (m, &i) in todo.iter().enumerate().skip(k) {
                     let (a, b) = pair(i);
-                    let d = self.nearest_approach(&a, &b, &c).0;
+                    let d = if several {
+                        self.nearest_approach(&a, &b, &c).0
+                    } else {
+                        (approach_points(&a, &b, first).0 - c).norm_squared()
+                    };
                     if d < best {
                         best = d;
                         pick = m;
@@ -246,13 +286,12 @@ impl Metric for SummedMetric {
                 todo.swap(k, pick);
             }
             let (a, b) = pair(todo[k]);
-            let (travel, to) = match cur {
-                Some(c) => {
-                    let (_, from, to) = self.nearest_approach(&a, &b, &c);
-                    ((from - c).norm(), to)
-                }
-                None => (0.0, approach_points(&a, &b, self.approaches[0]).1),
+            let ahead = match cur {
+                Some(c) if several => self.nearest_approach(&a, &b, &c).1,
+                _ => first,
             };
+            let (from, to) = approach_points(&a, &b, ahead);
+            let travel = cur.map_or(0.0, |c| (from - c).norm());
             cost += self.p.move_to_object_penalty
                 + self.p.move_to_object_factor * travel
                 + self.p.moving_object_penalty
@@ -263,27 +302,6 @@ impl Metric for SummedMetric {
             cost += self.p.move_to_object_factor * (t.translation.vector - c).norm();
         }
         cost
-    }
-
-    fn bounds(&self) -> Option<&dyn MetricBounds> {
-        Some(self)
-    }
-
-    /// With `approach: FromPrimitives`, the approach points of the problem's transfer
-    /// primitives.
-    fn prepare(&mut self, problem: &Problem) {
-        if self.p.approach == ApproachParams::FromPrimitives {
-            let mut approaches: Vec<f64> = problem
-                .primitives
-                .iter()
-                .filter(|p| p.kind() == PrimitiveKind::Transfer)
-                .map(|p| p.approach().map_or(0.0, |a| a.ahead))
-                .collect();
-            approaches.dedup();
-            if !approaches.is_empty() {
-                self.approaches = approaches;
-            }
-        }
     }
 }
 
@@ -304,11 +322,28 @@ impl MetricBounds for SummedMetric {
     /// must reach some object's start; going backward it ends at the vertex's tool, coming from
     /// some object's target. With nothing to move, the robot term's position part.
     fn group_lower_bound(&self, objects: &[ObjectPose], tools: &ToolBox, q: &Query) -> f64 {
+        // As `distance`, compiled apart for one approach.
+        match self.approaches[..] {
+            [first] => self.lower_bound(objects, tools, q, &[first]),
+            _ => self.lower_bound(objects, tools, q, &self.approaches),
+        }
+    }
+}
+
+impl SummedMetric {
+    #[inline(always)]
+    fn lower_bound(
+        &self,
+        objects: &[ObjectPose],
+        tools: &ToolBox,
+        q: &Query,
+        approaches: &[f64],
+    ) -> f64 {
         let mut sum = 0.0;
         let mut leg = f64::INFINITY;
         for (a, b) in self.moves(objects, &q.sample.objects, q.order) {
             sum += self.p.moving_object_penalty + self.p.move_to_object_penalty + a.distance(&b);
-            for &ahead in &self.approaches {
+            for &ahead in approaches {
                 let (from, to) = approach_points(&a, &b, ahead);
                 let near = match q.order {
                     Order::FromVertex => from,
