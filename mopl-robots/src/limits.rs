@@ -12,17 +12,17 @@ pub const MAX_URDF_DEPTH: usize = 64;
 /// Largest collision mesh file (bytes).
 pub const MAX_MESH_BYTES: u64 = 256 << 20;
 
-/// The bytes of `path`, refused when there are more than `limit` (read no further than that).
+/// The bytes of `path`, refused when there are more than `limit` (read no further than that);
+/// the error says why, without the path, which the caller names.
 pub fn read_bounded(path: &Path, limit: u64, what: &str) -> Result<Vec<u8>, String> {
-    let file = std::fs::File::open(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let file = std::fs::File::open(path).map_err(|e| e.to_string())?;
     let mut bytes = Vec::new();
     file.take(limit + 1)
         .read_to_end(&mut bytes)
-        .map_err(|e| format!("{}: {e}", path.display()))?;
+        .map_err(|e| e.to_string())?;
     if bytes.len() as u64 > limit {
         return Err(format!(
-            "{}: the {what} is larger than the {limit} bytes a {what} may have",
-            path.display()
+            "the {what} is larger than the {limit} bytes a {what} may have"
         ));
     }
     Ok(bytes)
@@ -114,7 +114,7 @@ mod tests {
         drop(f);
         let e = read_bounded(&path, MAX_MESH_BYTES, "mesh file").unwrap_err();
         assert!(
-            e.contains("big.stl") && e.contains("268435456 bytes"),
+            e == "the mesh file is larger than the 268435456 bytes a mesh file may have",
             "{e}"
         );
         std::fs::remove_dir_all(&dir).unwrap();

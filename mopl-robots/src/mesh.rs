@@ -96,7 +96,8 @@ pub fn load(path: &Path, scale: [f64; 3]) -> Result<Mesh, String> {
 }
 
 fn read_stl(path: &Path) -> Result<Mesh, String> {
-    let bytes = crate::limits::read_bounded(path, crate::limits::MAX_MESH_BYTES, "mesh file")?;
+    let bytes = crate::limits::read_bounded(path, crate::limits::MAX_MESH_BYTES, "mesh file")
+        .map_err(|e| format!("{}: {e}", path.display()))?;
     let stl = stl_io::read_stl(&mut std::io::Cursor::new(bytes))
         .map_err(|e| format!("{}: not a readable STL file: {e}", path.display()))?;
     Ok(Mesh {

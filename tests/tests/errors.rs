@@ -288,3 +288,64 @@ fn negative_timeout() {
         )
     );
 }
+
+#[test]
+fn a_sampler_or_metric_the_planner_does_not_use_is_refused() {
+    let rmr = bundled::get("rmr_cube_1").unwrap();
+    let planner = "    planner: (kind: \"rmr_star\"";
+    let text = rmr.replacen(
+        planner,
+        &format!("    sampler: (kind: \"mopl\"),\n{planner}"),
+        1,
+    );
+    let m = message(&error(&text));
+    assert!(
+        m.starts_with(&format!(
+            "{}: sampler: sampler `mopl`",
+            pos(&text, "(kind: \"mopl\")")
+        )),
+        "{m}"
+    );
+    assert!(
+        m.ends_with("planner `rmr_star` uses no sampler; leave `sampler` out of the scenario"),
+        "{m}"
+    );
+    let text = rmr.replacen(
+        planner,
+        &format!("    metric: (kind: \"summed\"),\n{planner}"),
+        1,
+    );
+    assert!(message(&error(&text)).contains("planner `rmr_star` uses no metric"));
+}
+
+#[test]
+fn a_sampler_or_metric_the_planner_needs_is_asked_for() {
+    let base = bundled::get("kuka_table").unwrap();
+    let line = base
+        .lines()
+        .find(|l| l.trim_start().starts_with("sampler:"))
+        .unwrap();
+    let text = base.replacen(line, "", 1);
+    let m = message(&error(&text));
+    assert!(
+        m.starts_with(&format!(
+            "{}: planner: planner `mopl`",
+            pos_in(&text, "planner: (kind", "(kind")
+        )),
+        "{m}"
+    );
+    assert!(
+        m.ends_with("it draws samples, so the scenario needs `sampler: (kind: …)`; registered sampler kinds: mopl"),
+        "{m}"
+    );
+}
+
+#[test]
+fn an_unknown_index_kind_lists_the_registered_ones() {
+    let text = edited("index: (kind: \"bucketed\")", "index: (kind: \"buckets\")");
+    let m = message(&error(&text));
+    assert!(
+        m.contains("index.kind: unknown index kind `buckets`, expected `bucketed` or `linear` (did you mean `bucketed`?)"),
+        "{m}"
+    );
+}
