@@ -69,8 +69,8 @@ scenario.
 
 ## Table I of the MOPL paper
 
-Each table: the paper's mean and standard deviation (Table I), ours, and the ratio of the
-paper's mean time to ours.
+Each table: the paper's mean and standard deviation (Table I), mopl's, and the ratio of the
+paper's mean time to mopl's.
 
 HEADER
     if ((${#missing[@]})); then
@@ -79,32 +79,32 @@ HEADER
     fi
     "$mopl" report table1 "${table1[@]}"
     cat <<'NOTES'
-### Where our scenarios differ from the originals
+### Where mopl's scenarios differ from the originals
 
-- **All:** our path vertices count every waypoint of the plan (Cartesian motions are followed
+- **All:** mopl's path vertices count every waypoint of the plan (Cartesian motions are followed
   at 2 cm steps), the paper's only tree vertices on the path, so the two rows are not
-  comparable; the same holds for collision queries (ours count every clearance query of the
+  comparable; the same holds for collision queries (mopl's count every clearance query of the
   continuous checker). Pushes and transfers are counted per run of one contact: a pick and its
   carry and place count as one transfer.
-- **MOBILE BLOCKED:** rebuilt from the paper's facts (SCENARIOS.md); the base is a sphere of
+- **MOBILE BLOCKED:** rebuilt from the paper's facts (the original MOPL task files); the base is a sphere of
   radius 0.2, and the planner restarts after 4000 fruitless iterations (the paper's does not).
-- **KUKA TABLE / KUKA CABINET:** a KUKA LWR4-like arm written from SCENARIOS.md (joint 2 keeps
+- **KUKA TABLE / KUKA CABINET:** a KUKA LWR4-like arm written from the original task files (joint 2 keeps
   ±120°, not the original's ±50°), cylinders and boxes as collision shapes, a simple two-finger
-  gripper; objects rest 1 mm above the tables. The pushes are our own hand poses (frontal,
+  gripper; objects rest 1 mm above the tables. The pushes are mopl's own hand poses (frontal,
   interior, exterior), each capped at 0.1 m or 30° of joint motion. KUKA CABINET restarts after
   5000 fruitless iterations.
-- **MEKA CLEAN-UP:** a Meka-like torso and arm written from SCENARIOS.md (10 joints with its
+- **MEKA CLEAN-UP:** a Meka-like torso and arm written from the original task files (10 joints with its
   limits, 0.28 m upper arm and forearm, a palm plate with two fingers, boxes and cylinders as
   collision shapes). The task plans with every joint range widened by 15 % at both ends, as
-  SCENARIOS.md says the original samples "15 % past these": within the limits as given, the
+  the original planner samples 15 % past its limits: within the limits as given, the
   elbow's 45° leaves the hand a thin shell of reach in which no push with the back of the hand
-  moves a bottle towards its goal. The counter, shelf and wall are ours, and so is the stance,
+  moves a bottle towards its goal. The counter, shelf and wall are mopl's, and so is the stance,
   chosen by a sweep so that every start and goal can be grasped. As in the paper's Fig. 4,
   nearly every plan pushes the bottle on the lower strip to its goal with the back of the
   hand and carries the two from the upper strip; the palm pushes a bottle along the lower
   strip in some plans (7 of seeds 1-40). Both pushes hold the hand 8 cm above the bottle's
   centre. Collision resolution 2° (the original: 0.005), extend step 0.2 (the original: 0.1),
-  and a restart after 2000 fruitless iterations. Two settings of ours do much of the work: the
+  and a restart after 2000 fruitless iterations. Two settings of mopl's do much of the work: the
   metric charges 10 per bottle out of place (the default 0.6), and the forward tree does the
   connecting (`connect_forward`), so it keeps the part of a multi-bottle connection that gets
   through.

@@ -46,7 +46,7 @@ pub struct MoplParams {
     /// motion planned is the same, but a forward extension keeps what it gets through when it
     /// falls short, where a backward one, which must end exactly at its vertex, is all or
     /// nothing. Helps where connecting means moving several objects in one chain (MEKA
-    /// CLEAN-UP: 5× fewer iterations); costs where connections are short (the KUKA tasks).
+    /// CLEAN-UP); costs where connections are short (the KUKA tasks).
     pub connect_forward: bool,
 }
 

@@ -7,7 +7,7 @@ use mopl_core::{
 use rand::RngExt;
 use serde::Deserialize;
 
-/// Probabilities of [`MoplSampler`]; defaults follow the original settings (SCENARIOS.md).
+/// Probabilities of [`MoplSampler`]; defaults follow the original settings (the original MOPL task files).
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct MoplSamplerParams {

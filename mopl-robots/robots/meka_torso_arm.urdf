@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
 <!--
   A humanoid torso and right arm in the manner of Meka Robotics' M1 (MEKA CLEAN-UP of the MOPL
-  paper), written by the mopl project from the facts in SCENARIOS.md: 3 torso joints and 7 arm
+  paper), written by the mopl project from the facts of the MOPL paper and its original task files: 3 torso joints and 7 arm
   joints, all revolute, with the limits given there (degrees below), an upper arm and a forearm
   of 0.28 m each, and a hand whose palm and back are distinct flat surfaces. A kinematic and
   collision model only: no inertia, no visuals. Every collision shape is one convex piece (a

@@ -43,7 +43,7 @@ pub trait Kinematics {
     fn tool_jacobian(&self, q: &[f64], out: &mut Matrix6xX<f64>) -> Iso3;
 }
 
-/// Settings of [`DlsIk`]; the defaults are the original planner's (SCENARIOS.md: λ = 1e-3, 100
+/// Settings of [`DlsIk`]; the defaults are the original planner's (the original task files: λ = 1e-3, 100
 /// iterations, 30° step caps) with a tighter position tolerance, plus restarts.
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -66,8 +66,8 @@ pub struct DlsParams {
     /// Attempts from uniformly sampled configurations after the warm start fails.
     pub restarts: usize,
     /// Iterations of a search near the seed alone ([`DlsIk::near`]), which follows paths in
-    /// small steps: from a seed a step away, converging takes a few iterations (on the MEKA
-    /// task 99.9 % of such solves took at most 12), so a search still going after this many is
+    /// small steps: from a seed a step away, converging takes a few iterations, so a search
+    /// still going after this many is
     /// heading for a distant solution or none, and the path is better cut there.
     pub near_iterations: usize,
 }

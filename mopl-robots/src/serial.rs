@@ -71,7 +71,8 @@ pub struct SerialChainParams {
     pub meshes: MeshParams,
     /// Widens every revolute and prismatic joint's range by this fraction of its span at both
     /// ends (0: the URDF's limits). For a model whose published limits its original planner
-    /// itself overstepped, such as MEKA CLEAN-UP's "samples 15 % past these".
+    /// itself overstepped, such as MEKA CLEAN-UP's (its original planner sampled 15 % past
+    /// them).
     #[serde(default)]
     pub limit_margin: f64,
 }

@@ -1,5 +1,5 @@
 //! The bundled scenarios load by name and build with the default registry, and say what
-//! SCENARIOS.md says they should.
+//! the MOPL and RMR* papers and the original task files say they should.
 
 use std::time::Duration;
 
@@ -69,7 +69,7 @@ fn mobile_scenarios_say_what_scenarios_md_says() {
     }
 }
 
-/// KUKA TABLE and KUKA CABINET as SCENARIOS.md gives them: the 7-DoF arm at all zeros, three
+/// KUKA TABLE and KUKA CABINET as the original task files give them: the 7-DoF arm at all zeros, three
 /// cylinders on the front table, goals on the side table (inside the cabinet for the latter).
 #[test]
 fn kuka_scenarios_say_what_scenarios_md_says() {
@@ -134,7 +134,7 @@ fn a_scenario_file_loads_from_a_path() {
 
 #[test]
 fn cube_tasks_are_the_seven_of_the_rmr_star_paper() {
-    // Table I of papers/rmr-star.txt: start, goal region, goal orientation.
+    // Table I of the RMR* paper (Schmitt et al., ICRA 2017): start, goal region, goal orientation.
     let tasks = [
         ("lower", "upper", false),
         ("lower", "upper", true),

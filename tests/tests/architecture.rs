@@ -1,4 +1,4 @@
-//! The architecture invariants of DESIGN.md, checked from the manifests and sources: the crate
+//! The architecture invariants of ARCHITECTURE.md, checked from the manifests and sources: the crate
 //! graph (core depends on no mopl crate, plugin crates on core only), RON only in
 //! mopl-scenarios, no file IO in mopl-core; and two repository hygiene rules: every Rust file
 //! of the workspace opens with a `//!` line, and no file names an absolute path of a machine.

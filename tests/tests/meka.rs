@@ -1,5 +1,5 @@
 //! The bundled humanoid torso and arm (`meka_torso_arm`) and its task MEKA CLEAN-UP: the joints
-//! and limits of SCENARIOS.md, forward kinematics against hand-computed poses, free grasps of
+//! and limits of the original task files, forward kinematics against hand-computed poses, free grasps of
 //! the task's bottles from its stance, the 15 % wider limits the task plans with, and the task
 //! solved and validated for a few seeds, pushing with the palm and the back of the hand.
 

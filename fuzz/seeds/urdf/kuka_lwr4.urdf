@@ -1,6 +1,6 @@
 <?xml version="1.0"?>
 <!--
-  A KUKA LWR4-like 7-DoF arm, written by the mopl project from the facts in SCENARIOS.md
+  A KUKA LWR4-like 7-DoF arm, written by the mopl project from the facts of the MOPL paper and its original task files
   (KUKA TABLE). It is a kinematic and collision model only: no inertia, no visuals.
 
   Layout (all lengths in metres, at q = 0 the arm points straight up along z):

@@ -836,8 +836,7 @@ fn edge_passes(
 }
 
 /// The least shortening a shortcut must bring to be worth its collision check: smaller ones
-/// add up to little (below 0.5 % of the cost on the regrasp tasks) and would take most of the
-/// post-processing's checks.
+/// add up to little of the cost and would take most of the post-processing's checks.
 const MIN_GAIN: f64 = 0.01;
 
 /// Random shortcuts inside one contact's run: two points drawn along it (by length, so not

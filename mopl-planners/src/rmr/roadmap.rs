@@ -399,11 +399,11 @@ impl Roadmap {
     /// Prepares the roadmap's queries for changes of contact costing `transition_cost`: the
     /// shared roadmap's all-pairs path lengths, each contact's least ways between its
     /// transitions over them, and per placement every transition side's least cost to reach
-    /// it, which a query's bounds are then made of (about 5 s at n = 25 on two cores; kept are
+    /// it, which a query's bounds are then made of (kept are
     /// 4 bytes per pair of nodes and per side and placement, and the links; roadmaps of more
     /// than 8192 nodes keep straight lines within contacts). A query of an unprepared roadmap,
     /// or of one prepared for another transition cost, computes straight-line bounds itself
-    /// (tens of milliseconds) and searches far more of the graph. The first preparation holds
+    /// and searches far more of the graph. The first preparation holds
     /// for the roadmap and its clones; the roadmap must not change after it. A roadmap that
     /// does not hold together ([`Roadmap::check_whole`]) is left unprepared.
     pub fn prepare(&self, transition_cost: f64) {

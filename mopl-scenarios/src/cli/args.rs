@@ -53,7 +53,7 @@ impl LimitArgs {
 
 #[derive(Debug, Subcommand)]
 enum ReportKind {
-    /// Table I of the MOPL paper: the paper's figures beside ours, one table per report.
+    /// Table I of the MOPL paper: the paper's figures beside mopl's, one table per report.
     Table1 {
         /// Reports of scenarios that Table I has.
         #[arg(required = true)]

@@ -1,5 +1,5 @@
 //! `mopl report`: BENCHMARKS.md sections from `mopl bench --json` reports — Table I of the MOPL
-//! paper with the paper's figures beside ours, and the scaling study over object counts.
+//! paper with the paper's figures beside mopl's, and the scaling study over object counts.
 
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
@@ -191,8 +191,8 @@ fn figure(v: f64, key: &str) -> String {
     }
 }
 
-/// Table I, one section per report: the paper's mean and standard deviation beside ours for
-/// every row, and our success rate, runs and timeout beside the paper's.
+/// Table I, one section per report: the paper's mean and standard deviation beside mopl's
+/// for every row, and mopl's success rate, runs and timeout beside the paper's.
 pub fn table1(paths: &[PathBuf]) -> Result<String, Failure> {
     let mut s = String::new();
     for path in paths {

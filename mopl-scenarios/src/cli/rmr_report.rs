@@ -215,7 +215,7 @@ pub fn rmr(dir: &Path, figures: &Path) -> Result<String, Failure> {
     let most = |cells: &[Option<Cell>]| cells.iter().flatten().fold(0.0f64, |m, c| m.max(c.runs));
     let _ = writeln!(
         s,
-        "\n**Table II**: mean cost [standard error of the mean], RMR* at n = {n_max} ({} runs per task), PTR {} runs per task; the paper's figures for comparison (its scene, not ours)\n",
+        "\n**Table II**: mean cost [standard error of the mean], RMR* at n = {n_max} ({} runs per task), PTR {} runs per task; the paper's figures for comparison (its scene, not mopl's)\n",
         most(&ours[3].1),
         most(&ours[1].1),
     );
