@@ -37,6 +37,14 @@ pub enum CoreError {
         /// The value.
         value: f64,
     },
+    /// A body's shape cannot be built.
+    #[error("the shape of `{body}`: {source}")]
+    Shape {
+        /// The body: an obstacle, object or robot link, by name.
+        body: String,
+        /// What is wrong with the shape.
+        source: crate::shape::ShapeError,
+    },
     /// The start configuration collides.
     #[error("the start configuration is in collision: {between}")]
     StartInCollision {

@@ -20,6 +20,7 @@ pub mod primitive;
 pub mod problem;
 pub mod robot;
 pub mod sampler;
+pub mod shape;
 pub mod space;
 pub mod stats;
 pub mod termination;
@@ -28,7 +29,7 @@ mod test_ball;
 pub mod trajectory;
 pub mod validate;
 
-pub use collision::{BodyId, CollisionWorld, Shape};
+pub use collision::{BodyId, CollisionWorld};
 pub use contact::{
     Contact, ContactKind, ContactKindId, ContactKinds, Motion, ObjectRules, Side, Touch, When,
 };
@@ -42,6 +43,7 @@ pub use primitive::{Primitive, PrimitiveKind, PropagateCtx, Propagation};
 pub use problem::{Object, Problem, SamplingBox, Support};
 pub use robot::{IkGoal, InverseKinematics, JointLimit, Link, Orientation, Robot};
 pub use sampler::{Sampler, TreeRoot, TreeSampler};
+pub use shape::{Shape, ShapeError};
 pub use space::{Config, ObjectPose, Sample, Space};
 pub use stats::{Outcome, OutcomeKind, PlanStats, Stopwatch};
 pub use termination::Termination;

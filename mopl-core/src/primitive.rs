@@ -1,5 +1,5 @@
 //! The `Primitive` trait: `is_useful` and `propagate` of the empty-space planner, for transit
-//! and transfer primitives alike.
+//! and transport primitives alike.
 
 use std::time::Instant;
 
@@ -12,13 +12,14 @@ use crate::space::{Config, ObjectPose};
 use crate::trajectory::Segment;
 
 /// Transit primitives leave every object where it is (their segments are in contact kinds that
-/// move no object); transfer primitives move one.
+/// move no object); transport primitives move one, pushed, pulled or held. (A *transfer*, as
+/// the MOPL paper and `PlanStats` count them, is one held run only.)
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum PrimitiveKind {
     /// Objects unchanged throughout.
     Transit,
     /// An object moves.
-    Transfer,
+    Transport,
 }
 
 /// Where a primitive's tool goes to move an object: so far ahead of the object's centre along
@@ -94,14 +95,14 @@ impl<'a> PropagateCtx<'a> {
 pub trait Primitive: Send + Sync {
     /// The name it is registered under; segments carry it.
     fn name(&self) -> &str;
-    /// Transit or transfer.
+    /// Transit or transport.
     fn kind(&self) -> PrimitiveKind;
     /// The contact kinds its segments may be in besides `free` (and those of the primitives it
     /// nests), by name; the problem must declare each. None by default.
     fn contact_kinds(&self) -> Vec<&str> {
         Vec::new()
     }
-    /// Where the tool goes to move an object, for transfer primitives that say; `None` (the
+    /// Where the tool goes to move an object, for transport primitives that say; `None` (the
     /// default) says nothing.
     fn approach(&self) -> Option<Approach> {
         None

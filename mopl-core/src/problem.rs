@@ -3,11 +3,12 @@
 
 use std::sync::Arc;
 
-use crate::collision::{CheckScope, CollisionWorld, Shape};
+use crate::collision::{CheckScope, CollisionWorld};
 use crate::contact::ContactKinds;
 use crate::goal::{CoordGoal, Goal};
 use crate::primitive::Primitive;
 use crate::robot::Robot;
+use crate::shape::Shape;
 use crate::space::{Config, ObjectPose, Space};
 use crate::{CoreError, Iso3};
 
@@ -193,7 +194,7 @@ impl Problem {
         let world = CollisionWorld::new(&*p.robot, &p.obstacles, &objects)?;
         let mut poses = vec![Iso3::identity(); p.robot.links().len()];
         p.robot.link_poses(&p.start.robot, &mut poses);
-        if let Some((a, b)) = world.first_contact(&poses, &p.start.objects, CheckScope::ALL) {
+        if let Some((a, b)) = world.first_collision(&poses, &p.start.objects, CheckScope::ALL) {
             return Err(CoreError::StartInCollision {
                 between: format!("`{}` and `{}`", world.name(a), world.name(b)),
             });
@@ -339,7 +340,7 @@ fn check_supports_usable(p: &ProblemParts, world: &CollisionWorld) -> Result<(),
                 (0..p.objects.len()).any(|i| {
                     let yaw = p.start.objects[i].yaw;
                     let pose = ObjectPose::new(at(s.x, a), at(s.y, b), s.z, yaw);
-                    match world.object_obstacle_contact(i, &pose) {
+                    match world.object_obstacle_collision(i, &pose) {
                         None => true,
                         Some(o) => {
                             blocker.get_or_insert(o);

@@ -5,7 +5,7 @@ use std::fmt::Debug;
 
 use serde::{Deserialize, Serialize};
 
-use crate::collision::Shape;
+use crate::shape::Shape;
 use crate::{Iso3, Point3, Rng, Vec3};
 
 /// Bounds of one joint.

@@ -148,7 +148,7 @@ mod collision {
             world.is_free(&poses, &STARTS, scope),
             expect_free,
             "{name}: contact {:?}",
-            world.first_contact(&poses, &STARTS, scope)
+            world.first_collision(&poses, &STARTS, scope)
         );
         bencher.bench_local(|| world.is_free(black_box(&poses), black_box(&STARTS), scope));
     }

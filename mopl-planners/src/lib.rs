@@ -1,4 +1,4 @@
-//! Planners for mopl: `Mopl`, the bidirectional multi-modal RRT of Algorithm 1 of Jentzsch,
+//! Planners for mopl: `MoplRrt`, the bidirectional multi-modal RRT of Algorithm 1 of Jentzsch,
 //! Gaschler, Khatib and Knoll, "MOPL: A Multi-Modal Path Planner for Generic Manipulation
 //! Tasks" (IROS 2015), with its summed metric and sampler, nearest-neighbour indexes and path
 //! shortcutting; `RmrStar`, the asymptotically optimal manipulation roadmap of Schmitt et al.,
@@ -11,17 +11,17 @@
 
 pub mod esp;
 pub mod extend;
+pub mod focus;
 pub mod metric;
-pub mod mopl;
+pub mod mopl_rrt;
 pub mod nn;
 pub mod rmr;
-pub mod sampler;
 pub mod shortcut;
 pub mod tree;
 
 pub use metric::{ApproachParams, SummedMetric, SummedMetricParams};
-pub use mopl::{Mopl, MoplParams};
+pub use mopl_rrt::{MoplRrt, MoplRrtParams};
 pub use nn::{BucketIndex, BucketIndexBuilder};
 pub use rmr::{Ptr, PtrParams, RmrStar, RmrStarParams};
 
-pub use sampler::{MoplSampler, MoplSamplerParams};
+pub use focus::{FocusSampler, FocusSamplerParams};

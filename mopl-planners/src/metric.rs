@@ -17,7 +17,7 @@ pub enum ApproachParams {
     Behind(f64),
     /// So far ahead of it (m): a pull's.
     Ahead(f64),
-    /// To the nearest of the points the problem's transfer primitives approach from
+    /// To the nearest of the points the problem's transport primitives approach from
     /// ([`Primitive::approach`](mopl_core::Primitive::approach); the centre for those that do
     /// not say).
     FromPrimitives,
@@ -196,14 +196,14 @@ impl Metric for SummedMetric {
         Some(self)
     }
 
-    /// With `approach: FromPrimitives`, the approach points of the problem's transfer
+    /// With `approach: FromPrimitives`, the approach points of the problem's transport
     /// primitives.
     fn prepare(&mut self, problem: &Problem) {
         if self.p.approach == ApproachParams::FromPrimitives {
             let mut approaches: Vec<f64> = problem
                 .primitives
                 .iter()
-                .filter(|p| p.kind() == PrimitiveKind::Transfer)
+                .filter(|p| p.kind() == PrimitiveKind::Transport)
                 .map(|p| p.approach().map_or(0.0, |a| a.ahead))
                 .collect();
             approaches.dedup();

@@ -11,7 +11,7 @@ use mopl_core::{
     ObjectGoal, ObjectPose, PlanContext, Planner, Problem, Shape, Support, Termination, Vec3,
 };
 use mopl_planners::{
-    ApproachParams, BucketIndexBuilder, Mopl, MoplParams, MoplSampler, MoplSamplerParams,
+    ApproachParams, BucketIndexBuilder, FocusSampler, FocusSamplerParams, MoplRrt, MoplRrtParams,
     SummedMetric, SummedMetricParams,
 };
 
@@ -116,7 +116,7 @@ fn run_on(problem: &Problem, seed: u64, nn: NnKind) -> mopl_core::Outcome {
         problem,
         seed,
         nn,
-        MoplParams {
+        MoplRrtParams {
             max_chain: 12,
             random_goal_roots: false,
             ..Default::default()
@@ -124,10 +124,10 @@ fn run_on(problem: &Problem, seed: u64, nn: NnKind) -> mopl_core::Outcome {
     )
 }
 
-fn run_with(problem: &Problem, seed: u64, nn: NnKind, params: MoplParams) -> mopl_core::Outcome {
-    let sampler = MoplSampler::new(
-        "mopl",
-        MoplSamplerParams {
+fn run_with(problem: &Problem, seed: u64, nn: NnKind, params: MoplRrtParams) -> mopl_core::Outcome {
+    let sampler = FocusSampler::new(
+        "focus",
+        FocusSamplerParams {
             focus_robot_goal: 0.5,
             free_object_undefined: 1.0,
             goal_object_undefined: 0.3,
@@ -151,7 +151,7 @@ fn run_with(problem: &Problem, seed: u64, nn: NnKind, params: MoplParams) -> mop
         },
     )
     .unwrap();
-    let planner = Mopl::new("mopl", params).unwrap();
+    let planner = MoplRrt::new("mopl_rrt", params).unwrap();
     planner.plan(&PlanContext {
         problem,
         sampler: Some(&sampler),
@@ -193,7 +193,7 @@ fn solves_mobile_blocked() {
 fn connecting_from_the_forward_tree_gives_valid_plans() {
     let problem = mobile_blocked();
     for seed in [1, 7, 16] {
-        let params = MoplParams {
+        let params = MoplRrtParams {
             max_chain: 12,
             random_goal_roots: false,
             connect_forward: true,

@@ -50,7 +50,7 @@ impl Primitive for Pickup {
     }
 
     fn kind(&self) -> PrimitiveKind {
-        PrimitiveKind::Transfer
+        PrimitiveKind::Transport
     }
 
     fn contact_kinds(&self) -> Vec<&str> {

@@ -210,7 +210,7 @@ impl Primitive for Push {
     }
 
     fn kind(&self) -> PrimitiveKind {
-        PrimitiveKind::Transfer
+        PrimitiveKind::Transport
     }
 
     fn contact_kinds(&self) -> Vec<&str> {

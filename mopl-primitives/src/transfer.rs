@@ -80,7 +80,7 @@ impl Primitive for TransferRigid {
     }
 
     fn kind(&self) -> PrimitiveKind {
-        PrimitiveKind::Transfer
+        PrimitiveKind::Transport
     }
 
     fn contact_kinds(&self) -> Vec<&str> {

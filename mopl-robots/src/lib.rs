@@ -12,6 +12,7 @@ pub mod limits;
 pub mod mesh;
 pub mod planar;
 pub mod serial;
+mod urdf;
 
 pub use error::RobotError;
 pub use ik::{ChainIk, DlsIk, DlsParams, Kinematics};

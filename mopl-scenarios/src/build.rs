@@ -10,15 +10,16 @@ use std::time::Duration;
 
 use mopl_core::problem::ProblemParts;
 use mopl_core::{
-    Config, ContactKinds, CoordGoal, CoreError, Goal, IndexBuilder, Iso3, Metric, Object,
-    ObjectGoal, ObjectPose, Outcome, PlanContext, Planner, Primitive, Problem, Robot, Sampler,
-    SamplingBox, Shape, Support, TaskError, Termination, Vec3,
+    Config, ContactKinds, CoreError, Goal, IndexBuilder, Metric, Object, ObjectGoal, ObjectPose,
+    Outcome, PlanContext, Planner, Primitive, Problem, Sampler, TaskError, Termination,
 };
 
 use crate::error::{PluginError, RegistryError, ScenarioError};
 use crate::load::{Scenario, Source};
 use crate::registry::{Factory, FactoryCtx, Params, PluginKind, Registry};
-use crate::spec::{CoordGoalSpec, ObjectGoalSpec, PluginSpec, ScenarioSpec, ShapeSpec};
+use crate::spec::{PluginSpec, ScenarioSpec};
+
+mod world;
 
 /// Goal tolerance when the file gives none.
 const DEFAULT_GOAL_TOLERANCE: f64 = 1e-6;
@@ -329,139 +330,6 @@ impl Builder<'_> {
         }
     }
 
-    fn obstacles<'s>(
-        &self,
-        spec: &'s ScenarioSpec,
-        names: &mut HashMap<&'s str, String>,
-    ) -> R<Vec<(String, Iso3, Shape)>> {
-        let mut out = Vec::new();
-        for (i, o) in spec.obstacles.iter().enumerate() {
-            let p = format!("obstacles[{i}]");
-            self.unique(names, &o.name, &p)?;
-            let shape = self.shape(&format!("{p}.shape"), &o.shape)?;
-            let (x, y, z) = self.point(&format!("{p}.position"), o.position)?;
-            self.finite(&format!("{p}.yaw"), o.yaw)?;
-            let pose = Iso3::new(Vec3::new(x, y, z), Vec3::new(0.0, 0.0, o.yaw));
-            out.push((o.name.clone(), pose, shape));
-        }
-        Ok(out)
-    }
-
-    fn objects<'s>(
-        &self,
-        spec: &'s ScenarioSpec,
-        names: &mut HashMap<&'s str, String>,
-    ) -> R<Objects> {
-        let mut out = Objects {
-            objects: Vec::new(),
-            starts: Vec::new(),
-            goals: Vec::new(),
-        };
-        for (i, o) in spec.objects.iter().enumerate() {
-            let p = format!("objects[{i}]");
-            self.unique(names, &o.name, &p)?;
-            let shape = self.shape(&format!("{p}.shape"), &o.shape)?;
-            let (x, y, z) = self.point(&format!("{p}.start"), o.start)?;
-            self.finite(&format!("{p}.start_yaw"), o.start_yaw)?;
-            out.objects.push(Object {
-                name: o.name.clone(),
-                shape,
-            });
-            out.starts.push(ObjectPose::new(x, y, z, o.start_yaw));
-            out.goals
-                .push(self.object_goal(&format!("{p}.goal"), &o.goal)?);
-        }
-        Ok(out)
-    }
-
-    fn supports(&self, spec: &ScenarioSpec) -> R<Vec<Support>> {
-        let mut names = HashMap::new();
-        let mut out = Vec::new();
-        for (i, s) in spec.supports.iter().enumerate() {
-            let p = format!("supports[{i}]");
-            self.unique(&mut names, &s.name, &p)?;
-            self.interval(&format!("{p}.x"), s.x)?;
-            self.interval(&format!("{p}.y"), s.y)?;
-            self.finite(&format!("{p}.z"), s.z)?;
-            out.push(Support {
-                name: s.name.clone(),
-                x: s.x,
-                y: s.y,
-                z: s.z,
-            });
-        }
-        Ok(out)
-    }
-
-    fn sampling_box(&self, spec: &ScenarioSpec) -> R<Option<SamplingBox>> {
-        let Some(b) = &spec.sampling_box else {
-            return Ok(None);
-        };
-        let min = self.point("sampling_box.min", b.min)?;
-        let max = self.point("sampling_box.max", b.max)?;
-        if !(min.0 <= max.0 && min.1 <= max.1 && min.2 <= max.2) {
-            return Err(self.invalid(
-                "sampling_box",
-                "`max` at least `min` in every coordinate",
-                format!("min {min:?}, max {max:?}"),
-            ));
-        }
-        Ok(Some(SamplingBox {
-            min: [min.0, min.1, min.2],
-            max: [max.0, max.1, max.2],
-        }))
-    }
-
-    /// Checks the robot's start and goal against its joints; returns the goal.
-    fn robot_vectors(&self, spec: &ScenarioSpec, robot: &dyn Robot) -> R<Vec<CoordGoal>> {
-        let dof = robot.dof();
-        let per_joint = |what: &str| {
-            format!(
-                "{dof} {what} (robot `{}` has {dof} degrees of freedom)",
-                robot.name()
-            )
-        };
-        let within = |path: &str, j: usize, v: f64| {
-            let l = robot.limits()[j];
-            if v.is_finite() && l.contains(v, 1e-9) {
-                Ok(())
-            } else {
-                Err(self.invalid(
-                    path,
-                    format!("a value within joint {j}'s limits [{}, {}]", l.min, l.max),
-                    v,
-                ))
-            }
-        };
-        if spec.start.len() != dof {
-            return Err(self.invalid(
-                "start",
-                per_joint("joint values"),
-                format!("{} values", spec.start.len()),
-            ));
-        }
-        for (j, v) in spec.start.iter().enumerate() {
-            within(&format!("start[{j}]"), j, *v)?;
-        }
-        if spec.goal.len() != dof {
-            return Err(self.invalid(
-                "goal",
-                per_joint("joint goals"),
-                format!("{} goals", spec.goal.len()),
-            ));
-        }
-        let mut goal = Vec::new();
-        for (j, g) in spec.goal.iter().enumerate() {
-            let p = format!("goal[{j}]");
-            let g = self.coord_goal(&p, g)?;
-            if let CoordGoal::Fixed(v) = g {
-                within(&p, j, v)?;
-            }
-            goal.push(g);
-        }
-        Ok(goal)
-    }
-
     fn primitives(&self, spec: &ScenarioSpec) -> R<Vec<Box<dyn mopl_core::Primitive>>> {
         let mut names = HashMap::new();
         let mut out = Vec::new();
@@ -540,144 +408,6 @@ impl Builder<'_> {
                 }
             }
         })
-    }
-
-    /// The robot's own collision shapes must be valid too; the factory may not have checked.
-    fn check_links(&self, robot: &dyn Robot) -> R<()> {
-        for link in robot.links() {
-            for (_, shape) in &link.shapes {
-                let ok = match shape {
-                    Shape::Sphere { radius } => positive(*radius),
-                    Shape::Cuboid { half_extents } => half_extents.iter().all(|h| positive(*h)),
-                    Shape::Cylinder {
-                        radius,
-                        half_height,
-                    }
-                    | Shape::Capsule {
-                        radius,
-                        half_height,
-                    } => positive(*radius) && positive(*half_height),
-                    Shape::Convex { points } => {
-                        points.len() >= 4 && points.iter().flatten().all(|v| v.is_finite())
-                    }
-                };
-                if !ok {
-                    return Err(self.invalid(
-                        "robot.params",
-                        format!("link `{}` to have sizes that are finite and > 0", link.name),
-                        format!("{shape:?}"),
-                    ));
-                }
-            }
-        }
-        Ok(())
-    }
-
-    fn shape(&self, path: &str, s: &ShapeSpec) -> R<Shape> {
-        let pos = |field: &str, v: f64| self.positive(&format!("{path}.{field}"), v);
-        Ok(match s {
-            ShapeSpec::Sphere { radius } => {
-                pos("radius", *radius)?;
-                Shape::Sphere { radius: *radius }
-            }
-            ShapeSpec::Cuboid { half_extents: h } => {
-                for (k, v) in [h.0, h.1, h.2].into_iter().enumerate() {
-                    pos(&format!("half_extents[{k}]"), v)?;
-                }
-                Shape::Cuboid {
-                    half_extents: [h.0, h.1, h.2],
-                }
-            }
-            ShapeSpec::Cylinder {
-                radius,
-                half_height,
-            } => {
-                pos("radius", *radius)?;
-                pos("half_height", *half_height)?;
-                Shape::Cylinder {
-                    radius: *radius,
-                    half_height: *half_height,
-                }
-            }
-            ShapeSpec::Capsule {
-                radius,
-                half_height,
-            } => {
-                pos("radius", *radius)?;
-                pos("half_height", *half_height)?;
-                Shape::Capsule {
-                    radius: *radius,
-                    half_height: *half_height,
-                }
-            }
-            ShapeSpec::Convex { points } => {
-                if points.len() < 4 {
-                    return Err(self.invalid(
-                        &format!("{path}.points"),
-                        "at least 4 points",
-                        points.len(),
-                    ));
-                }
-                let mut out = Vec::new();
-                for (k, p) in points.iter().enumerate() {
-                    let (x, y, z) = self.point(&format!("{path}.points[{k}]"), *p)?;
-                    out.push([x, y, z]);
-                }
-                Shape::Convex { points: out }
-            }
-        })
-    }
-
-    fn object_goal(&self, path: &str, g: &ObjectGoalSpec) -> R<ObjectGoal> {
-        Ok(match g {
-            ObjectGoalSpec::Free => ObjectGoal::FREE,
-            ObjectGoalSpec::At(x, y, z) => {
-                let (x, y, z) = self.point(path, (*x, *y, *z))?;
-                ObjectGoal::at(x, y, z)
-            }
-            ObjectGoalSpec::Pose { x, y, z, yaw, up } => ObjectGoal {
-                coords: [
-                    self.coord_goal(&format!("{path}.x"), x)?,
-                    self.coord_goal(&format!("{path}.y"), y)?,
-                    self.coord_goal(&format!("{path}.z"), z)?,
-                    self.coord_goal(&format!("{path}.yaw"), yaw)?,
-                ],
-                up: match up {
-                    None => None,
-                    Some(a) => Some(self.unit_axis(&format!("{path}.up"), *a)?),
-                },
-            },
-        })
-    }
-
-    fn coord_goal(&self, path: &str, g: &CoordGoalSpec) -> R<CoordGoal> {
-        Ok(match *g {
-            CoordGoalSpec::Fixed(v) => {
-                self.finite(path, v)?;
-                CoordGoal::Fixed(v)
-            }
-            CoordGoalSpec::Free => CoordGoal::Free,
-            CoordGoalSpec::Range(lo, hi) => {
-                self.interval(path, (lo, hi))?;
-                CoordGoal::Range(lo, hi)
-            }
-        })
-    }
-
-    fn unique<'n>(&self, seen: &mut HashMap<&'n str, String>, name: &'n str, path: &str) -> R<()> {
-        let at = format!("{path}.name");
-        if name.is_empty() {
-            return Err(self.invalid(&at, "a non-empty name", "\"\""));
-        }
-        if let Some(first) = seen.get(name) {
-            return Err(self.invalid(
-                &at,
-                "a name not used before",
-                format!("`{name}`, already used by {first}"),
-            ));
-        }
-        seen.insert(name, path.to_string());
-        Ok(())
     }
 
     fn finite(&self, path: &str, v: f64) -> R<()> {

@@ -8,8 +8,8 @@ use std::sync::{Arc, Mutex};
 use mopl_core::{ContactKind, LinearScanBuilder};
 use mopl_planners::rmr::Roadmap;
 use mopl_planners::{
-    BucketIndexBuilder, Mopl, MoplParams, MoplSampler, MoplSamplerParams, Ptr, PtrParams, RmrStar,
-    RmrStarParams, SummedMetric,
+    BucketIndexBuilder, FocusSampler, FocusSamplerParams, MoplRrt, MoplRrtParams, Ptr, PtrParams,
+    RmrStar, RmrStarParams, SummedMetric,
 };
 use mopl_primitives::{
     Pickup, PickupParams, Push, PushParams, TransferRigid, TransferRigidParams, Transit,
@@ -20,7 +20,7 @@ use mopl_robots::{PlanarBase, PlanarBaseParams, RobotError, SerialChain, SerialC
 use serde::Deserialize;
 
 use crate::error::{PluginError, RegistryError};
-use crate::registry::Registry;
+use crate::registry::{PluginKind, Registry};
 
 /// Registers every default plugin into `r`.
 pub(crate) fn register(r: &mut Registry) -> Result<(), RegistryError> {
@@ -70,9 +70,9 @@ pub(crate) fn register(r: &mut Registry) -> Result<(), RegistryError> {
         let p: TransferRigidParams = params.parse()?;
         Ok(Box::new(TransferRigid::new(ctx.name.clone(), p)?))
     })?;
-    r.register_sampler("mopl", |params, ctx| {
-        let p: MoplSamplerParams = params.parse()?;
-        Ok(Box::new(MoplSampler::new(ctx.name.clone(), p)?))
+    r.register_sampler("focus", |params, ctx| {
+        let p: FocusSamplerParams = params.parse()?;
+        Ok(Box::new(FocusSampler::new(ctx.name.clone(), p)?))
     })?;
     r.register_metric("summed", |params, ctx| {
         Ok(Box::new(SummedMetric::new(
@@ -80,9 +80,9 @@ pub(crate) fn register(r: &mut Registry) -> Result<(), RegistryError> {
             params.parse()?,
         )?))
     })?;
-    r.register_planner("mopl", |params, ctx| {
-        let p: MoplParams = params.parse()?;
-        Ok(Box::new(Mopl::new(ctx.name.clone(), p)?))
+    r.register_planner("mopl_rrt", |params, ctx| {
+        let p: MoplRrtParams = params.parse()?;
+        Ok(Box::new(MoplRrt::new(ctx.name.clone(), p)?))
     })?;
     r.register_planner("ptr", |params, ctx| {
         let p: PtrParams = params.parse()?;
@@ -117,6 +117,9 @@ pub(crate) fn register(r: &mut Registry) -> Result<(), RegistryError> {
             }
         }))
     })?;
+    // The framework, a planner and a sampler all went by `mopl`; each has its own word now.
+    r.register_renamed(PluginKind::Planner, "mopl", "mopl_rrt")?;
+    r.register_renamed(PluginKind::Sampler, "mopl", "focus")?;
     Ok(())
 }
 

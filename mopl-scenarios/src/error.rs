@@ -231,6 +231,16 @@ pub enum RegistryError {
         /// The nearest registered name, if plausible.
         suggestion: Option<String>,
     },
+    /// The name is an old spelling of a registered one; files must use the new name.
+    #[error("the {kind} kind `{old}` is now called `{new}`: write `kind: \"{new}\"`")]
+    Renamed {
+        /// Robot, primitive, …
+        kind: PluginKind,
+        /// The name asked for.
+        old: String,
+        /// The name it goes by now.
+        new: String,
+    },
 }
 
 #[cfg(test)]

@@ -366,7 +366,7 @@ mod tests {
         let t = Trajectory {
             segments: vec![Segment::line("push", push, a, b)],
         };
-        PlanFile::new("mobile_blocked", "mopl", 7, &t, &kinds())
+        PlanFile::new("mobile_blocked", "mopl_rrt", 7, &t, &kinds())
     }
 
     #[test]
@@ -378,7 +378,10 @@ mod tests {
         assert_eq!(back, p);
         assert_eq!(back.to_json(), text);
         let t = back.trajectory(&kinds()).unwrap();
-        assert_eq!(PlanFile::new("mobile_blocked", "mopl", 7, &t, &kinds()), p);
+        assert_eq!(
+            PlanFile::new("mobile_blocked", "mopl_rrt", 7, &t, &kinds()),
+            p
+        );
     }
 
     proptest::proptest! {

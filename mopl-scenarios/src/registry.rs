@@ -162,10 +162,12 @@ pub type IndexFactory = Factory<Box<dyn IndexBuilder>>;
 /// Builds a planner.
 pub type PlannerFactory = Factory<Box<dyn Planner>>;
 
-/// Factories of one kind, sorted by name so that listings are stable.
+/// Factories of one kind, sorted by name so that listings are stable, and the old names some
+/// of them went by.
 struct Table<T> {
     kind: PluginKind,
     map: BTreeMap<String, Factory<T>>,
+    renamed: BTreeMap<String, String>,
 }
 
 impl<T> Table<T> {
@@ -173,6 +175,7 @@ impl<T> Table<T> {
         Table {
             kind,
             map: BTreeMap::new(),
+            renamed: BTreeMap::new(),
         }
     }
 
@@ -180,7 +183,7 @@ impl<T> Table<T> {
         if name.is_empty() {
             return Err(RegistryError::EmptyName { kind: self.kind });
         }
-        if self.map.contains_key(&name) {
+        if self.map.contains_key(&name) || self.renamed.contains_key(&name) {
             return Err(RegistryError::Duplicate {
                 kind: self.kind,
                 name,
@@ -190,7 +193,28 @@ impl<T> Table<T> {
         Ok(())
     }
 
+    fn rename(&mut self, old: String, new: String) -> Result<(), RegistryError> {
+        if old.is_empty() {
+            return Err(RegistryError::EmptyName { kind: self.kind });
+        }
+        if self.map.contains_key(&old) || self.renamed.contains_key(&old) {
+            return Err(RegistryError::Duplicate {
+                kind: self.kind,
+                name: old,
+            });
+        }
+        self.renamed.insert(old, new);
+        Ok(())
+    }
+
     fn get(&self, name: &str) -> Result<&Factory<T>, RegistryError> {
+        if let Some(new) = self.renamed.get(name) {
+            return Err(RegistryError::Renamed {
+                kind: self.kind,
+                old: name.to_string(),
+                new: new.clone(),
+            });
+        }
         self.map.get(name).ok_or_else(|| RegistryError::Unknown {
             kind: self.kind,
             name: name.to_string(),
@@ -256,8 +280,9 @@ impl Registry {
 
     /// A registry with the plugins of the mopl crates (feature `defaults`): robots
     /// `planar_base` and `serial_chain`; primitives `transit`, `push`, `pickup` and
-    /// `transfer_rigid`; contact kinds `push` and `hold`; sampler `mopl`; metric `summed`;
-    /// indexes `linear` and `bucketed`; planners `mopl`, `rmr_star` and `ptr`.
+    /// `transfer_rigid`; contact kinds `push` and `hold`; sampler `focus`; metric `summed`;
+    /// indexes `linear` and `bucketed`; planners `mopl_rrt`, `rmr_star` and `ptr`. The
+    /// sampler and planner once called `mopl` are refused under that name with the new one.
     #[cfg(feature = "defaults")]
     pub fn with_defaults() -> Self {
         let mut r = Registry::empty();
@@ -393,6 +418,26 @@ impl Registry {
         self.planners.get(name)
     }
 
+    /// Retires the name `old` of a plugin of `kind` now registered as `new`: a scenario that
+    /// still writes `old` is refused with an error naming `new`, rather than told the name is
+    /// unknown. `old` must not be registered itself.
+    pub fn register_renamed(
+        &mut self,
+        kind: PluginKind,
+        old: impl Into<String>,
+        new: impl Into<String>,
+    ) -> Result<(), RegistryError> {
+        let (old, new) = (old.into(), new.into());
+        match kind {
+            PluginKind::Robot => self.robots.rename(old, new),
+            PluginKind::Primitive => self.primitives.rename(old, new),
+            PluginKind::Sampler => self.samplers.rename(old, new),
+            PluginKind::Metric => self.metrics.rename(old, new),
+            PluginKind::Index => self.indexes.rename(old, new),
+            PluginKind::Planner => self.planners.rename(old, new),
+        }
+    }
+
     /// The registered names of one kind, sorted.
     pub fn names(&self, kind: PluginKind) -> Vec<&str> {
         match kind {
@@ -419,9 +464,12 @@ mod tests {
             r.names(PluginKind::Primitive),
             ["pickup", "push", "transfer_rigid", "transit"]
         );
-        assert_eq!(r.names(PluginKind::Sampler), ["mopl"]);
+        assert_eq!(r.names(PluginKind::Sampler), ["focus"]);
         assert_eq!(r.names(PluginKind::Metric), ["summed"]);
-        assert_eq!(r.names(PluginKind::Planner), ["mopl", "ptr", "rmr_star"]);
+        assert_eq!(
+            r.names(PluginKind::Planner),
+            ["mopl_rrt", "ptr", "rmr_star"]
+        );
         assert_eq!(r.names(PluginKind::Index), ["bucketed", "linear"]);
         let kinds: Vec<&str> = r.contact_kinds().map(|k| k.name.as_str()).collect();
         assert_eq!(kinds, ["hold", "push"]);
@@ -450,6 +498,31 @@ mod tests {
             e.to_string(),
             "unknown primitive kind `pushh`, expected `pickup`, `push`, `transfer_rigid` or `transit` (did you mean `push`?)"
         );
+    }
+
+    #[cfg(feature = "defaults")]
+    #[test]
+    fn old_names_are_refused_with_the_new_one() {
+        let r = Registry::with_defaults();
+        let e = r.planner("mopl").err().unwrap();
+        assert_eq!(
+            e.to_string(),
+            "the planner kind `mopl` is now called `mopl_rrt`: write `kind: \"mopl_rrt\"`"
+        );
+        assert!(
+            r.sampler("mopl")
+                .err()
+                .unwrap()
+                .to_string()
+                .contains("`focus`")
+        );
+        let mut r = r;
+        assert!(r.register_renamed(PluginKind::Planner, "ptr", "x").is_err());
+        assert!(
+            r.register_renamed(PluginKind::Planner, "mopl", "x")
+                .is_err()
+        );
+        assert!(r.register_planner("mopl", |_, _| unreachable!()).is_err());
     }
 
     #[test]

@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 /// What the envelope's `format` says.
 const FORMAT: &str = "mopl-rmr-roadmap";
 /// The envelope's version this build reads and writes.
-const VERSION: u32 = 2;
+const VERSION: u32 = 3;
 
 #[derive(Serialize)]
 struct Out<'a> {
@@ -148,10 +148,10 @@ mod tests {
         };
         let e = case(
             "old",
-            r#"{"format": "mopl-rmr-roadmap", "version": 1, "roadmap": {}}"#,
+            r#"{"format": "mopl-rmr-roadmap", "version": 2, "roadmap": {}}"#,
         );
         assert!(
-            e.contains("version 1") && e.contains("build the roadmap again"),
+            e.contains("version 2") && e.contains("build the roadmap again"),
             "{e}"
         );
         let e = case(
@@ -162,7 +162,7 @@ mod tests {
         // This format and version, a broken roadmap: the line and column of the fault.
         let e = case(
             "broken",
-            "{\"format\": \"mopl-rmr-roadmap\", \"version\": 2,\n \"roadmap\": {\"seed\": \"x\"}}",
+            "{\"format\": \"mopl-rmr-roadmap\", \"version\": 3,\n \"roadmap\": {\"seed\": \"x\"}}",
         );
         assert!(e.contains(":2:") && e.contains("not a roadmap file"), "{e}");
         let e = read_roadmap(&dir.join("mopl-no-such-roadmap.json")).expect_err("missing");

@@ -62,10 +62,10 @@ fn mobile_scenarios_say_what_scenarios_md_says() {
         assert_eq!(b.problem.goal.objects[2], ObjectGoal::at(-0.9, -0.9, 0.5));
         assert!(b.problem.primitive("transit").is_some());
         assert!(b.problem.primitive("push").is_some());
-        assert_eq!(b.sampler.as_ref().map(|s| s.name()), Some("mopl"));
+        assert_eq!(b.sampler.as_ref().map(|s| s.name()), Some("focus"));
         assert_eq!(b.metric.as_ref().map(|m| m.name()), Some("summed"));
         assert_eq!(b.index.as_ref().map(|i| i.name()), Some("bucketed"));
-        assert_eq!(b.planner.name(), "mopl");
+        assert_eq!(b.planner.name(), "mopl_rrt");
     }
 }
 

@@ -146,7 +146,7 @@ fn a_planned_path_is_valid() {
     assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
     let html = std::fs::read_to_string(&page).unwrap();
     assert!(html.starts_with("<!doctype html>") && html.trim_end().ends_with("</html>"));
-    assert!(html.contains("<title>mobile_blocked · mopl · seed 1</title>"));
+    assert!(html.contains("<title>mobile_blocked · mopl_rrt · seed 1</title>"));
     // Asked to draw nothing, it says what it can draw.
     let o = mopl(&["view", "mobile_blocked", plan_s]);
     assert_eq!(o.status.code(), Some(2));

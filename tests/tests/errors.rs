@@ -143,7 +143,7 @@ fn planner_refusing_its_parameter_points_at_it() {
     assert!(matches!(e, ScenarioError::Plugin { .. }), "{e}");
     assert!(
         message(&e).starts_with(&format!(
-            "{}: planner.params.extend_step: planner `mopl`: extend_step must be",
+            "{}: planner.params.extend_step: planner `mopl_rrt`: extend_step must be",
             pos_in(&text, "extend_step: 0.0", "0.0")
         )),
         "{e}"
@@ -158,7 +158,7 @@ fn sampler_probability_out_of_range() {
     let m = message(&e);
     assert!(
         m.starts_with(&format!(
-            "{}: sampler.params.object_focus: sampler `mopl`: object_focus",
+            "{}: sampler.params.object_focus: sampler `focus`: object_focus",
             pos(&text, "1.6")
         )),
         "{m}"
@@ -224,7 +224,7 @@ fn unknown_plugin_kinds_list_the_registered_ones() {
     );
     // The planner is resolved by name too.
     let text = edited(
-        "kind: \"mopl\",\n        params: (extend_step",
+        "kind: \"mopl_rrt\",\n        params: (extend_step",
         "kind: \"rrt\",\n        params: (extend_step",
     );
     let e = error(&text);
@@ -234,6 +234,32 @@ fn unknown_plugin_kinds_list_the_registered_ones() {
             pos(&text, "\"rrt\"")
         )),
         "{e}"
+    );
+}
+
+#[test]
+fn kinds_that_were_renamed_are_refused_with_their_new_name() {
+    let text = edited(
+        "kind: \"mopl_rrt\",\n        params: (extend_step",
+        "kind: \"mopl\",\n        params: (extend_step",
+    );
+    assert_eq!(
+        message(&error(&text)),
+        format!(
+            "{}: planner.kind: the planner kind `mopl` is now called `mopl_rrt`: write `kind: \"mopl_rrt\"`",
+            pos_in(
+                &text,
+                "kind: \"mopl\",\n        params: (extend_step",
+                "\"mopl\""
+            )
+        )
+    );
+    let text = edited("kind: \"focus\"", "kind: \"mopl\"");
+    assert!(
+        message(&error(&text))
+            .ends_with("the sampler kind `mopl` is now called `focus`: write `kind: \"focus\"`"),
+        "{}",
+        message(&error(&text))
     );
 }
 
@@ -295,14 +321,14 @@ fn a_sampler_or_metric_the_planner_does_not_use_is_refused() {
     let planner = "    planner: (kind: \"rmr_star\"";
     let text = rmr.replacen(
         planner,
-        &format!("    sampler: (kind: \"mopl\"),\n{planner}"),
+        &format!("    sampler: (kind: \"focus\"),\n{planner}"),
         1,
     );
     let m = message(&error(&text));
     assert!(
         m.starts_with(&format!(
-            "{}: sampler: sampler `mopl`",
-            pos(&text, "(kind: \"mopl\")")
+            "{}: sampler: sampler `focus`",
+            pos(&text, "(kind: \"focus\")")
         )),
         "{m}"
     );
@@ -329,13 +355,13 @@ fn a_sampler_or_metric_the_planner_needs_is_asked_for() {
     let m = message(&error(&text));
     assert!(
         m.starts_with(&format!(
-            "{}: planner: planner `mopl`",
+            "{}: planner: planner `mopl_rrt`",
             pos_in(&text, "planner: (kind", "(kind")
         )),
         "{m}"
     );
     assert!(
-        m.ends_with("it draws samples, so the scenario needs `sampler: (kind: …)`; registered sampler kinds: mopl"),
+        m.ends_with("it draws samples, so the scenario needs `sampler: (kind: …)`; registered sampler kinds: focus"),
         "{m}"
     );
 }

@@ -23,7 +23,7 @@ fn every_object_count_gives_a_valid_scene() {
             .expect("one package has a goal");
         let goal = g.project(&p.start.objects[i]);
         assert_eq!(
-            p.world.object_obstacle_contact(i, &goal),
+            p.world.object_obstacle_collision(i, &goal),
             None,
             "{n} objects"
         );

@@ -132,7 +132,7 @@ fn the_task_grasps_every_bottle_that_must_change_strips() {
                         only_object: None,
                     };
                     grasp.grasps(&p.robot.tool_pose(&q), &o)
-                        && p.world.first_contact(&links, objects, scope).is_none()
+                        && p.world.first_collision(&links, objects, scope).is_none()
                 })
         });
         assert!(free, "{} at {o:?}: no free grasp", p.objects[i].name);

@@ -47,7 +47,7 @@ fn the_same_seed_gives_the_same_plan_and_shortcuts_only_cut_cost() {
         one.stats.cost.map(f64::to_bits),
         two.stats.cost.map(f64::to_bits)
     );
-    // Without post-processing the same tree gives the same contacts, at no lower cost.
+    // Without post-processing the same tree gives the same modes, at no lower cost.
     let raw = run(&task(2, ", shortcuts: 0"), 4);
     let plan = solved(&raw, "PTR without shortcuts");
     mopl_core::validate(&b.problem, &plan, &ValidationOptions::default()).expect("valid");

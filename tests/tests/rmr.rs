@@ -1,5 +1,5 @@
-//! RMR* on the bundled cube tasks: the laws of its contact sampling (placements rest on a
-//! support face down, grasps fit between the fingers), transitions that realise both contacts,
+//! RMR* on the bundled cube tasks: the laws of its mode sampling (placements rest on a
+//! support face down, grasps fit between the fingers), transitions that realise both modes,
 //! lazy checking that removes only colliding edges, small tasks solved and validated with
 //! their cost recomputed, and the same roadmap and plan whatever the number of threads.
 
@@ -7,8 +7,8 @@ use mopl_core::collision::CheckScope;
 use mopl_core::cost::check_cost;
 use mopl_core::validate::{ValidationOptions, ViolationKind, validate_motion};
 use mopl_core::{Iso3, Rng, Segment, Vec3};
-use mopl_planners::rmr::contact::HOLD_TOLERANCE;
-use mopl_planners::rmr::{ContactState, RmrStar, RmrStarParams, Sizes};
+use mopl_planners::rmr::modes::HOLD_TOLERANCE;
+use mopl_planners::rmr::{Mode, RmrStar, RmrStarParams, Sizes};
 use mopl_scenarios::Built;
 use mopl_tests::{build_str, run, solved};
 use rand::SeedableRng;
@@ -38,25 +38,25 @@ fn planner(n: usize) -> RmrStar {
 fn placements_rest_face_down_on_their_support_and_grasps_fit_the_gripper() {
     let b = task(1, 5);
     let p = &b.problem;
-    let contacts = planner(5).contacts(p).expect("a cube");
+    let modes = planner(5).modes(p).expect("a cube");
     assert_eq!(
-        contacts.counts(),
+        modes.counts(),
         (6, 24),
         "six faces to rest on, 24 ways to grasp"
     );
     let mut rng = Rng::seed_from_u64(7);
     let (mut placed, mut held) = (0, 0);
     for _ in 0..400 {
-        match contacts
-            .sample_contact(p, &mut rng)
+        match modes
+            .sample_mode(p, &mut rng)
             .expect("a placement clear of obstacles")
         {
-            ContactState::Placed { pose, support } => {
+            Mode::Placed { pose, support } => {
                 placed += 1;
                 let s = &p.supports[support];
                 assert!(["upper", "box"].contains(&s.name.as_str()), "{}", s.name);
                 assert!(s.holds(&pose, 1e-12), "{pose:?} is off {}", s.name);
-                assert!(p.world.object_obstacle_contact(0, &pose).is_none());
+                assert!(p.world.object_obstacle_collision(0, &pose).is_none());
                 // One of the cube's axes points straight down: it rests on a face.
                 let r = pose.rotation();
                 let down = [Vec3::x(), Vec3::y(), Vec3::z()]
@@ -66,7 +66,7 @@ fn placements_rest_face_down_on_their_support_and_grasps_fit_the_gripper() {
                     .fold(f64::INFINITY, f64::min);
                 assert!((down + 1.0).abs() < 1e-9, "no face down at {pose:?}");
             }
-            ContactState::Held { grasp } => {
+            Mode::Held { grasp } => {
                 held += 1;
                 // The cube's extent across the fingers (the tool's y axis) fits the opening
                 // less the margins, and the grasp centre lies inside the cube.
@@ -89,35 +89,35 @@ fn placements_rest_face_down_on_their_support_and_grasps_fit_the_gripper() {
 fn transitions_hold_the_object_where_the_placement_puts_it() {
     let b = task(1, 5);
     let p = &b.problem;
-    let contacts = planner(5).contacts(p).expect("a cube");
+    let modes = planner(5).modes(p).expect("a cube");
     let mut rng = Rng::seed_from_u64(3);
     let mut links = vec![Iso3::identity(); p.robot.links().len()];
     let (mut tried, mut found) = (0, 0);
     while found < 20 && tried < 20_000 {
         tried += 1;
         let (Some(a), b) = (
-            contacts.sample_placement(p, &mut rng),
-            contacts.sample_grasp(&mut rng),
+            modes.sample_placement(p, &mut rng),
+            modes.sample_grasp(&mut rng),
         ) else {
             continue;
         };
-        let Some(q) = contacts.sample_transition(p, &a, &b, &mut rng, &mut links) else {
+        let Some(q) = modes.sample_transition(p, &a, &b, &mut rng, &mut links) else {
             continue;
         };
         found += 1;
-        let ContactState::Placed { pose, .. } = a else {
+        let Mode::Placed { pose, .. } = a else {
             unreachable!()
         };
-        // The hand holds the cube exactly where it rests, and both contacts are valid there.
-        let held = contacts.object_pose(p, &b, &q);
+        // The hand holds the cube exactly where it rests, and both modes are valid there.
+        let held = modes.object_pose(p, &b, &q);
         assert!(
             held.max_delta(&pose) <= HOLD_TOLERANCE,
             "{held:?} vs {pose:?}"
         );
         assert!(p.robot.within_limits(&q, 0.0));
-        assert!(contacts.valid(p, &b, &q, &mut links), "not valid holding");
-        let allowed = contacts.allowed(&b);
-        let c = contacts.config(p, &a, &q);
+        assert!(modes.valid(p, &b, &q, &mut links), "not valid holding");
+        let allowed = modes.allowed(&b);
+        let c = modes.config(p, &a, &q);
         p.robot.link_poses(&q, &mut links);
         let scope = CheckScope {
             moving_objects: None,
@@ -130,12 +130,12 @@ fn transitions_hold_the_object_where_the_placement_puts_it() {
         );
         // Two placements (or two grasps) have no transition.
         assert!(
-            contacts
+            modes
                 .sample_transition(p, &a, &a, &mut rng, &mut links)
                 .is_none()
         );
         assert!(
-            contacts
+            modes
                 .sample_transition(p, &b, &b, &mut rng, &mut links)
                 .is_none()
         );
@@ -144,21 +144,21 @@ fn transitions_hold_the_object_where_the_placement_puts_it() {
 }
 
 #[test]
-fn stratified_contacts_give_every_support_and_face_its_share() {
+fn stratified_modes_give_every_support_and_face_its_share() {
     let b = task(1, 5);
     let p = &b.problem;
-    let contacts = planner(5).contacts(p).expect("a cube");
+    let modes = planner(5).modes(p).expect("a cube");
     // Two supports (upper, box) × six faces, twice over; as many grasps.
     let mut share = std::collections::BTreeMap::new();
     let mut held = 0;
-    let strata = contacts.strata(&mut Rng::seed_from_u64(99));
+    let strata = modes.strata(&mut Rng::seed_from_u64(99));
     for i in 0..48 {
         let mut rng = Rng::seed_from_u64(i as u64);
-        match contacts
+        match modes
             .sample_stratum(p, &strata, i, &mut rng)
             .expect("a placement")
         {
-            ContactState::Placed { pose, support } => {
+            Mode::Placed { pose, support } => {
                 assert!(p.supports[support].holds(&pose, 1e-12));
                 // Which of the cube's faces is down: the axis whose image points down.
                 let r = pose.rotation();
@@ -169,39 +169,39 @@ fn stratified_contacts_give_every_support_and_face_its_share() {
                     .expect("a face down");
                 *share.entry((support, face)).or_insert(0) += 1;
             }
-            ContactState::Held { .. } => held += 1,
+            Mode::Held { .. } => held += 1,
         }
     }
-    assert_eq!(held, 24, "every other contact is a grasp");
+    assert_eq!(held, 24, "every other mode is a grasp");
     assert_eq!(share.len(), 12, "every support and face: {share:?}");
     assert!(share.values().all(|&n| n == 2), "an even share: {share:?}");
 }
 
 #[test]
-fn transitions_retreat_a_short_straight_way_valid_in_each_contact() {
+fn transitions_retreat_a_short_straight_way_valid_in_each_mode() {
     let b = task(1, 3);
     let p = &b.problem;
     let rmr = planner(3);
-    let contacts = rmr.contacts(p).expect("a cube");
+    let modes = rmr.modes(p).expect("a cube");
     let roadmap = rmr.build_roadmap(p, 5).expect("a roadmap");
     let mut links = vec![Iso3::identity(); p.robot.links().len()];
     let (mut sides, mut moved) = (0, 0);
     for tr in &roadmap.transitions {
         let at = p.robot.tool_pose(&tr.q);
-        for (via, &c) in tr.via.iter().zip(&tr.contacts) {
+        for (retreat, &c) in tr.retreats.iter().zip(&tr.modes) {
             sides += 1;
-            if *via == tr.q {
+            if *retreat == tr.q {
                 continue;
             }
             moved += 1;
-            let sigma = &roadmap.contacts[c as usize];
+            let sigma = &roadmap.modes[c as usize];
             assert!(
-                contacts.valid(p, sigma, via, &mut links),
+                modes.valid(p, sigma, retreat, &mut links),
                 "retreat not valid"
             );
             // The tool keeps its orientation and moves the retreat distance: back along its
             // approach (z) at rest, straight up holding the object, or the other way round.
-            let to = p.robot.tool_pose(via);
+            let to = p.robot.tool_pose(retreat);
             assert!(to.rotation.angle_to(&at.rotation) < 1e-4);
             let d = to.translation.vector - at.translation.vector;
             assert!((d.norm() - 0.1).abs() < 1e-4, "moved {}", d.norm());
@@ -222,7 +222,7 @@ fn lazy_checking_removes_only_colliding_edges_and_keeps_a_valid_path() {
     let b = task(2, 6);
     let p = &b.problem;
     let rmr = planner(6);
-    let contacts = rmr.contacts(p).expect("a cube");
+    let modes = rmr.modes(p).expect("a cube");
     let mut roadmap = rmr.build_roadmap(p, 1).expect("a roadmap");
     let before = roadmap.clone();
     let found = rmr.query(p, &mut roadmap, 1, None).expect("a query");
@@ -236,10 +236,10 @@ fn lazy_checking_removes_only_colliding_edges_and_keeps_a_valid_path() {
     );
     // Every edge the search dropped collides, as the independent validator sees it, or grazes.
     for e in &found.removed {
-        let contact = contacts.contact(&e.contact);
+        let contact = modes.plan_contact(&e.mode);
         // The motion as the planner checked it: a held object follows the hand, so its
         // motion is cut into pieces half a resolution long.
-        let pieces = if e.contact.is_placed() {
+        let pieces = if e.mode.is_placed() {
             1
         } else {
             let d = e
@@ -258,7 +258,7 @@ fn lazy_checking_removes_only_colliding_edges_and_keeps_a_valid_path() {
                     .zip(&e.to)
                     .map(|(x, y)| x + (y - x) * t)
                     .collect();
-                contacts.config(p, &e.contact, &q)
+                modes.config(p, &e.mode, &q)
             })
             .collect();
         // Labelled as the planner labels its motions.
@@ -279,7 +279,7 @@ fn lazy_checking_removes_only_colliding_edges_and_keeps_a_valid_path() {
             // The planner's continuous check also refuses passages tighter than its
             // bisections can prove free: such an edge must graze something.
             Ok(_) => {
-                let gap = least_clearance(p, &contacts, e);
+                let gap = least_clearance(p, &modes, e);
                 assert!(gap < 1e-3, "a removed edge is free, {gap} m clear: {e:?}");
             }
         }
@@ -289,7 +289,7 @@ fn lazy_checking_removes_only_colliding_edges_and_keeps_a_valid_path() {
 #[test]
 fn searches_that_screen_links_as_they_settle_find_the_lazy_rounds_cheapest_path() {
     // Without post-processing the cost is the search's: every round returns the cheapest path
-    // over the edges not known to collide, so screening links as they settle from the first
+    // over the edges not known to collide, so screening joins as they settle from the first
     // search on (0 lazy rounds) or never ends at the same cost, with fewer searches or fewer
     // screens.
     let b = task(2, 6);
@@ -376,10 +376,10 @@ fn a_prepared_roadmap_finds_the_cost_its_queries_find_unprepared() {
 /// The least clearance along a removed edge's straight motion, sampled finely.
 fn least_clearance(
     p: &mopl_core::Problem,
-    contacts: &mopl_planners::rmr::RigidContacts,
+    modes: &mopl_planners::rmr::RigidModes,
     e: &mopl_planners::rmr::query::RemovedEdge,
 ) -> f64 {
-    let contact = contacts.contact(&e.contact);
+    let contact = modes.plan_contact(&e.mode);
     let allowed = mopl_core::collision::CollisionWorld::allowed_pairs(&*p.robot, &contact);
     let scope = CheckScope {
         moving_objects: None,
@@ -397,7 +397,7 @@ fn least_clearance(
                 .map(|(x, y)| x + (y - x) * t)
                 .collect();
             p.robot.link_poses(&q, &mut links);
-            let c = contacts.config(p, &e.contact, &q);
+            let c = modes.config(p, &e.mode, &q);
             p.world.clearance(&links, &c.objects, scope, 1.0)
         })
         .fold(f64::INFINITY, f64::min)
@@ -424,7 +424,7 @@ fn single_grasp_and_regrasp_tasks_are_solved_validated_and_costed() {
 }
 
 #[test]
-fn post_processing_shortens_the_path_and_keeps_its_changes_of_contact() {
+fn post_processing_shortens_the_path_and_keeps_its_changes_of_mode() {
     let b = task(2, 6);
     let p = &b.problem;
     let (post, raw) = (
@@ -488,7 +488,7 @@ fn the_same_seed_gives_the_same_roadmap_and_plan_with_one_and_two_threads() {
     assert_eq!(one.2.map(f64::to_bits), two.2.map(f64::to_bits));
     // And the sizes are the paper's: N_c = 10n, N_i = 100n.
     assert_eq!(one.0.sizes, Sizes::sweep(4));
-    assert!(one.0.len() == 400 && one.0.contacts.len() <= 40);
+    assert!(one.0.len() == 400 && one.0.modes.len() <= 40);
 }
 
 #[test]
@@ -596,13 +596,13 @@ fn a_roadmap_that_does_not_fit_together_is_refused_not_a_panic() {
         ),
         (
             "refers to",
-            Box::new(move |r| r.transitions[0].links[1].push(n)),
+            Box::new(move |r| r.transitions[0].joins[1].push(n)),
         ),
         ("refers to", Box::new(|r| r.transitions[0].q.push(0.0))),
         (
             "two placements",
             Box::new(|r| {
-                r.transitions[0].contacts[1] = r.transitions[0].contacts[0];
+                r.transitions[0].modes[1] = r.transitions[0].modes[0];
             }),
         ),
         (

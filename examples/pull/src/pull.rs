@@ -101,7 +101,7 @@ impl Primitive for Pull {
     }
 
     fn kind(&self) -> PrimitiveKind {
-        PrimitiveKind::Transfer
+        PrimitiveKind::Transport
     }
 
     fn contact_kinds(&self) -> Vec<&str> {

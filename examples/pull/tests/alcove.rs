@@ -68,7 +68,7 @@ fn a_pull_plan_validates_without_the_plugin() {
         .build_problem(&Registry::with_defaults())
         .unwrap_or_else(|e| panic!("{e}"));
     // Through a plan file, which names contact kinds (their numbers are each problem's own).
-    let file = PlanFile::new("pull_alcove", "mopl", 1, &t, &built.problem.contact_kinds);
+    let file = PlanFile::new("pull_alcove", "mopl_rrt", 1, &t, &built.problem.contact_kinds);
     let t = file
         .trajectory(&stock.contact_kinds)
         .expect("the stock problem knows `pull` from the scenario");
@@ -112,7 +112,7 @@ fn the_plugin_obeys_the_conformance_laws() {
     // The crate's own primitive, and the default planner on the scenario it needs pull for.
     let opts = Options::default().only(&[
         (PluginKind::Primitive, "pull"),
-        (PluginKind::Planner, "mopl"),
+        (PluginKind::Planner, "mopl_rrt"),
     ]);
     let report = check(
         &registry,
@@ -121,7 +121,7 @@ fn the_plugin_obeys_the_conformance_laws() {
     );
     assert!(report.failures.is_empty(), "{:#?}", report.failures);
     assert!(report.exercised(PluginKind::Primitive, "pull"));
-    assert!(report.exercised(PluginKind::Planner, "mopl"));
+    assert!(report.exercised(PluginKind::Planner, "mopl_rrt"));
     assert!(!report.exercised(PluginKind::Primitive, "push"));
 }
 

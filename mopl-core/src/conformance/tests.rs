@@ -6,11 +6,11 @@ use std::sync::Arc;
 use rand::SeedableRng;
 
 use super::*;
-use crate::collision::Shape;
 use crate::contact::Contact;
 use crate::goal::{CoordGoal, Goal, ObjectGoal};
 use crate::metric::MetricBounds;
 use crate::problem::{Object, ProblemParts, Support};
+use crate::shape::Shape;
 use crate::stats::{Outcome, OutcomeKind, PlanStats};
 use crate::test_ball::Ball;
 use crate::trajectory::{Segment, Trajectory};

@@ -376,7 +376,7 @@ impl<'a> Validator<'a> {
             only_object: None,
         };
         let contact = if self.opts.check_collisions {
-            p.world.first_contact(&self.links, &q.objects, scope)
+            p.world.first_collision(&self.links, &q.objects, scope)
         } else {
             None
         };

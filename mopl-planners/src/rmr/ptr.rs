@@ -1,11 +1,11 @@
 //! PTR, the Probabilistic Tree of Roadmaps (K. Hauser, AAAI workshop 2010), the baseline of
-//! the RMR* paper's Table II, on RMR*'s contact model: a tree over contact states grown from
-//! the start, each node a contact entered at a transition configuration. Growing it samples an
-//! adjacent contact and a transition into it from a random node; the motion inside the node's
-//! contact to that transition is a planning query of its own, solved incrementally (a
+//! the RMR* paper's Table II, on RMR*'s mode model: a tree over modes grown from
+//! the start, each node a mode entered at a transition configuration. Growing it samples an
+//! adjacent mode and a transition into it from a random node; the motion inside the node's
+//! mode to that transition is a planning query of its own, solved incrementally (a
 //! bidirectional RRT given a batch of iterations each time it is picked, abandoned after a
 //! limit), so effort is spread over many queries at once. The first path into the goal wins:
-//! PTR is feasible, not optimal. Post-processing: RMR*'s shortcuts within each contact.
+//! PTR is feasible, not optimal. Post-processing: RMR*'s shortcuts within each mode.
 
 use std::time::Instant;
 
@@ -17,7 +17,7 @@ use mopl_core::{
 use rand::{RngExt, SeedableRng};
 use serde::Deserialize;
 
-use super::contact::{ContactState, GripperParams, RigidContacts, uniform};
+use super::modes::{GripperParams, Mode, RigidModes, uniform};
 use super::query::{edge_free, runs_cost, shortcut, trajectory};
 use crate::extend::Checker;
 
@@ -25,9 +25,9 @@ use crate::extend::Checker;
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PtrParams {
-    /// Cost of each change of contact, for the reported cost (RMR*'s C_t).
+    /// Cost of each change of mode, for the reported cost (RMR*'s C_t).
     pub transition_cost: f64,
-    /// Random shortcut attempts per contact of the path, the post-processing (0: none).
+    /// Random shortcut attempts per mode of the path, the post-processing (0: none).
     pub shortcuts: usize,
     /// The manipulated object (index into the scenario's objects).
     pub object: usize,
@@ -35,7 +35,7 @@ pub struct PtrParams {
     pub gripper: GripperParams,
     /// Names of the supports placements are sampled on; all of the problem's when empty.
     pub placements: Vec<String>,
-    /// Longest step of the in-contact RRT (joint-space distance, rad).
+    /// Longest step of the in-mode RRT (joint-space distance, rad).
     pub step: f64,
     /// RRT iterations a query gets each time it is picked.
     pub batch: usize,
@@ -68,20 +68,20 @@ pub struct Ptr {
     params: PtrParams,
 }
 
-/// A contact reached: where it was entered, from which node, by which motion in the parent's
-/// contact (from the parent's entry to this one's).
+/// A mode reached: where it was entered, from which node, by which motion in the parent's
+/// mode (from the parent's entry to this one's).
 struct Node {
-    sigma: ContactState,
+    sigma: Mode,
     q: Vec<f64>,
     parent: usize,
     motion: Vec<Vec<f64>>,
 }
 
-/// A motion query in node `parent`'s contact, from its entry to the transition `q` into
+/// A motion query in node `parent`'s mode, from its entry to the transition `q` into
 /// `sigma` (or to the robot's goal when `sigma` is `None`).
 struct Query {
     parent: usize,
-    sigma: Option<ContactState>,
+    sigma: Option<Mode>,
     q: Vec<f64>,
     rrt: Connect,
     spent: usize,
@@ -100,19 +100,19 @@ struct Connect {
     tried_straight: bool,
 }
 
-/// What an in-contact search needs.
-struct Mode<'a> {
+/// What an in-mode search needs.
+struct InMode<'a> {
     problem: &'a Problem,
-    contacts: &'a RigidContacts,
-    sigma: ContactState,
+    modes: &'a RigidModes,
+    sigma: Mode,
     step: f64,
 }
 
-impl Mode<'_> {
+impl InMode<'_> {
     fn free(&self, checker: &mut Checker, a: &[f64], b: &[f64]) -> bool {
         edge_free(
             self.problem,
-            self.contacts,
+            self.modes,
             checker,
             &self.sigma,
             (a, b),
@@ -156,7 +156,13 @@ impl Connect {
     }
 
     /// Adds one step towards `q` to tree `t`; the new vertex's index when free.
-    fn extend(&mut self, t: usize, q: &[f64], mode: &Mode, checker: &mut Checker) -> Option<usize> {
+    fn extend(
+        &mut self,
+        t: usize,
+        q: &[f64],
+        mode: &InMode,
+        checker: &mut Checker,
+    ) -> Option<usize> {
         let near = nearest(&self.trees[t], q);
         let new = mode.steer(&self.trees[t][near].0, q);
         if !mode.free(checker, &self.trees[t][near].0, &new) {
@@ -170,7 +176,7 @@ impl Connect {
     fn run(
         &mut self,
         iterations: usize,
-        mode: &Mode,
+        mode: &InMode,
         checker: &mut Checker,
         rng: &mut Rng,
     ) -> Option<Vec<Vec<f64>>> {
@@ -249,8 +255,8 @@ impl Ptr {
         })
     }
 
-    fn contacts(&self, problem: &Problem) -> Result<RigidContacts, TaskError> {
-        super::contact_model(
+    fn modes(&self, problem: &Problem) -> Result<RigidModes, TaskError> {
+        super::mode_model(
             problem,
             &self.params.placements,
             self.params.object,
@@ -259,16 +265,11 @@ impl Ptr {
     }
 
     /// A placement in the goal region, by rejection.
-    fn goal_placement(
-        &self,
-        problem: &Problem,
-        contacts: &RigidContacts,
-        rng: &mut Rng,
-    ) -> Option<ContactState> {
+    fn goal_placement(&self, problem: &Problem, modes: &RigidModes, rng: &mut Rng) -> Option<Mode> {
         (0..100).find_map(|_| {
-            contacts
+            modes
                 .sample_placement(problem, rng)
-                .filter(|s| super::in_goal(problem, contacts.object(), s))
+                .filter(|s| super::in_goal(problem, modes.object(), s))
         })
     }
 }
@@ -283,7 +284,7 @@ impl Planner for Ptr {
     }
 
     fn check(&self, problem: &Problem) -> Result<(), TaskError> {
-        super::check_task(problem, &self.contacts(problem)?, &self.params.gripper)
+        super::check_task(problem, &self.modes(problem)?, &self.params.gripper)
     }
 
     fn plan(&self, ctx: &PlanContext) -> Outcome {
@@ -300,22 +301,22 @@ impl Planner for Ptr {
                 stats,
             }
         };
-        let Ok(contacts) = self.contacts(problem) else {
+        let Ok(modes) = self.modes(problem) else {
             return failed(OutcomeKind::Exhausted, stats);
         };
-        let i = contacts.object();
+        let i = modes.object();
         let start = problem.start.objects[i];
         let (Ok(robot_goal), Some(support)) =
             (super::robot_goal(problem), problem.support_of(&start))
         else {
             return failed(OutcomeKind::Exhausted, stats);
         };
-        let in_goal = |sigma: &ContactState| super::in_goal(problem, i, sigma);
+        let in_goal = |sigma: &Mode| super::in_goal(problem, i, sigma);
         let mut rng = Rng::seed_from_u64(ctx.seed);
         let mut checker = Checker::new(problem);
         let mut links = vec![Iso3::identity(); problem.robot.links().len()];
         let mut nodes = vec![Node {
-            sigma: ContactState::Placed {
+            sigma: Mode::Placed {
                 pose: start,
                 support,
             },
@@ -346,7 +347,7 @@ impl Planner for Ptr {
         }
         let p = &self.params;
         while finished.is_none() {
-            // Vertices: the tree's contacts and every pending query's RRT vertices, which is
+            // Vertices: the tree's modes and every pending query's RRT vertices, which is
             // what a run's memory grows with.
             stats.vertices = (nodes.len() + rrt_vertices) as u64;
             if let Some(kind) = limits.check(stats.iterations, stats.vertices) {
@@ -354,19 +355,18 @@ impl Planner for Ptr {
             }
             stats.iterations += 1;
             if queries.is_empty() || rng.random_bool(0.5) {
-                // Grow the tree: a random node, an adjacent contact, a transition into it.
+                // Grow the tree: a random node, an adjacent mode, a transition into it.
                 let from = rng.random_range(0..nodes.len());
                 let sigma = &nodes[from].sigma;
                 let next = if sigma.is_placed() {
-                    Some(contacts.sample_grasp(&mut rng))
+                    Some(modes.sample_grasp(&mut rng))
                 } else if rng.random_bool(p.goal_bias) {
-                    self.goal_placement(problem, &contacts, &mut rng)
+                    self.goal_placement(problem, &modes, &mut rng)
                 } else {
-                    contacts.sample_placement(problem, &mut rng)
+                    modes.sample_placement(problem, &mut rng)
                 };
                 let Some(next) = next else { continue };
-                let Some(q) =
-                    contacts.sample_transition(problem, sigma, &next, &mut rng, &mut links)
+                let Some(q) = modes.sample_transition(problem, sigma, &next, &mut rng, &mut links)
                 else {
                     continue;
                 };
@@ -386,9 +386,9 @@ impl Planner for Ptr {
             // Work on a pending query.
             let k = rng.random_range(0..queries.len());
             let query = &mut queries[k];
-            let mode = Mode {
+            let mode = InMode {
                 problem,
-                contacts: &contacts,
+                modes: &modes,
                 sigma: nodes[query.parent].sigma,
                 step: p.step,
             };
@@ -433,13 +433,13 @@ impl Planner for Ptr {
             }
         }
         let (last, tail) = finished.expect("the loop ends with a path");
-        // The chain of nodes from the root to the last, as runs in one contact each.
+        // The chain of nodes from the root to the last, as runs in one mode each.
         let mut chain = vec![last];
         while nodes[*chain.last().expect("non-empty")].parent != usize::MAX {
             chain.push(nodes[*chain.last().expect("non-empty")].parent);
         }
         chain.reverse();
-        let states: Vec<ContactState> = chain.iter().map(|&n| nodes[n].sigma).collect();
+        let states: Vec<Mode> = chain.iter().map(|&n| nodes[n].sigma).collect();
         let mut runs: Vec<(u32, Vec<Vec<f64>>)> = chain
             .windows(2)
             .enumerate()
@@ -449,7 +449,7 @@ impl Planner for Ptr {
         for (c, qs) in &mut runs {
             shortcut(
                 problem,
-                &contacts,
+                &modes,
                 &mut checker,
                 &states[*c as usize],
                 qs,
@@ -457,7 +457,7 @@ impl Planner for Ptr {
                 &mut rng,
             );
         }
-        let t = trajectory(problem, &contacts, &states, &runs, &self.name);
+        let t = trajectory(problem, &modes, &states, &runs, &self.name);
         stats.cost = Some(runs_cost(&runs, p.transition_cost));
         stats.record_path(&t, problem);
         (stats.collision_checks, stats.collision_checks_free) = problem.world.counts();

@@ -1,11 +1,11 @@
 //! RMR*'s offline phase, `buildRoadmap(N_c, N_i, N_t)` with the paper's Section IV-B speed-ups:
 //! one PRM* of N_i nodes in the scene without the object, whose nodes are then tested per
-//! sampled contact for the object's pairs only, and N_t transition attempts per pair of
-//! contacts, each joined to both contacts' roadmaps. The shared PRM*'s edges are checked here
+//! sampled mode for the object's pairs only, and N_t transition attempts per pair of
+//! modes, each joined to both modes' roadmaps. The shared PRM*'s edges are checked here
 //! once without the object; queries check the object's pairs on them, and the transitions'
-//! links, lazily.
+//! joins, lazily.
 //!
-//! Determinism: every random draw comes from a ChaCha stream of its own — node i, contact i,
+//! Determinism: every random draw comes from a ChaCha stream of its own — node i, mode i,
 //! the pair (a, b) — keyed by the seed, and results are gathered in index order, so the
 //! roadmap is the same bit for bit whatever the number of threads rayon runs.
 
@@ -20,8 +20,8 @@ use rand::SeedableRng;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::bounds::Goalward;
-use super::contact::{ContactState, RigidContacts, uniform};
+use super::modes::{Mode, RigidModes, uniform};
+use super::table::Goalward;
 use crate::extend::Checker;
 
 /// The random streams of the build, one per kind of draw.
@@ -29,7 +29,7 @@ use crate::extend::Checker;
 #[repr(u64)]
 pub(crate) enum Stream {
     Node = 1,
-    Contact = 2,
+    Mode = 2,
     Transition = 3,
     Query = 4,
 }
@@ -41,11 +41,11 @@ pub(crate) fn stream(seed: u64, kind: Stream, index: u64) -> Rng {
     rng
 }
 
-/// Sizes of the roadmap: N_c contacts, N_i nodes, N_t transition attempts per pair.
+/// Sizes of the roadmap: N_c modes, N_i nodes, N_t transition attempts per pair.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Sizes {
     /// N_c.
-    pub contacts: usize,
+    pub modes: usize,
     /// N_i.
     pub nodes: usize,
     /// N_t.
@@ -56,35 +56,35 @@ impl Sizes {
     /// The paper's sweep: N_c = 10n, N_i = 100n, N_t = n.
     pub fn sweep(n: usize) -> Sizes {
         Sizes {
-            contacts: 10 * n,
+            modes: 10 * n,
             nodes: 100 * n,
             transitions: n,
         }
     }
 }
 
-/// A transition configuration between two contacts, where it leaves for each, and the roadmap
+/// A transition configuration between two modes, where it leaves for each, and the roadmap
 /// nodes it is joined to in each.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Transition {
     /// The robot's joints.
     pub q: Vec<f64>,
-    /// The two contacts (indices into the roadmap's contacts).
-    pub contacts: [u32; 2],
-    /// Per side, the configuration the side's links start from: the retreat from `q` in that
-    /// contact (the empty hand backed off along its approach, or the held object lifted; its
+    /// The two modes (indices into the roadmap's modes).
+    pub modes: [u32; 2],
+    /// Per side, the configuration the side's joins start from: the retreat from `q` in that
+    /// mode (the empty hand backed off along its approach, or the held object lifted; its
     /// straight motion from `q` checked by the queries that take it); `q` itself when none
     /// was found.
-    pub via: [Vec<f64>; 2],
-    /// Per side, the nodes valid in that contact it connects to (from `via`).
-    pub links: [Vec<u32>; 2],
+    pub retreats: [Vec<f64>; 2],
+    /// Per side, the nodes valid in that mode it connects to (from `retreats`).
+    pub joins: [Vec<u32>; 2],
 }
 
 impl Transition {
     /// The joint distance from side 0's retreat to the transition and on to side 1's: what a
-    /// change of contact through it moves.
+    /// change of mode through it moves.
     pub fn inner(&self) -> f64 {
-        joint_distance(&self.via[0], &self.q) + joint_distance(&self.q, &self.via[1])
+        joint_distance(&self.retreats[0], &self.q) + joint_distance(&self.q, &self.retreats[1])
     }
 }
 
@@ -97,18 +97,18 @@ pub struct Roadmap {
     pub seed: u64,
     /// Its sizes.
     pub sizes: Sizes,
-    /// How far transitions retreat before their links (m; 0: not at all).
+    /// How far transitions retreat before their joins (m; 0: not at all).
     pub retreat: f64,
     /// The shared PRM*'s nodes, free of obstacles and of self-collision without the object.
     pub nodes: Vec<Vec<f64>>,
     /// The shared PRM*'s neighbours of every node (symmetric, ascending), joined by motions
     /// free without the object.
     pub neighbours: Vec<Vec<u32>>,
-    /// The sampled contacts Σ_S.
-    pub contacts: Vec<ContactState>,
-    /// Per contact, a bit per node: is it valid with the object in that contact?
+    /// The sampled modes Σ_S.
+    pub modes: Vec<Mode>,
+    /// Per mode, a bit per node: is it valid with the object in that mode?
     pub valid: Vec<Vec<u64>>,
-    /// Sampled transitions between pairs of contacts.
+    /// Sampled transitions between pairs of modes.
     pub transitions: Vec<Transition>,
     /// What queries derive from the rest ([`Roadmap::prepare`]); not saved, shared by clones.
     #[serde(skip)]
@@ -140,7 +140,7 @@ impl std::fmt::Debug for Derived {
 /// link poses at mid-range) and the collision resolution; the obstacles; the supports, the
 /// object and the gripper model; the other objects where they start. Two problems with the same key can share a roadmap (tasks in one
 /// scene differ in the object's start and goal only).
-pub fn scene_key(problem: &Problem, contacts: &RigidContacts) -> String {
+pub fn scene_key(problem: &Problem, modes: &RigidModes) -> String {
     use std::fmt::Write;
     let robot = &problem.robot;
     let mut key = format!("robot {} (", robot.name());
@@ -176,9 +176,9 @@ pub fn scene_key(problem: &Problem, contacts: &RigidContacts) -> String {
             t.x, t.y, t.z, r.x, r.y, r.z
         );
     }
-    let i = contacts.object();
+    let i = modes.object();
     let _ = write!(key, " supports {:?};", problem.supports);
-    let _ = write!(key, " object {:?}; {:?}", problem.objects[i], contacts);
+    let _ = write!(key, " object {:?}; {:?}", problem.objects[i], modes);
     for (k, o) in problem.objects.iter().enumerate().filter(|(k, _)| *k != i) {
         let _ = write!(key, "; {o:?} at {:?}", problem.start.objects[k]);
     }
@@ -263,20 +263,20 @@ impl Nodes {
 }
 
 impl Roadmap {
-    /// buildRoadmap(N_c, N_i, N_t) for the object of `contacts` in `problem`, transitions
+    /// buildRoadmap(N_c, N_i, N_t) for the object of `modes` in `problem`, transitions
     /// retreating `retreat` metres before they join the roadmap.
     pub fn build(
         problem: &Problem,
-        contacts: &RigidContacts,
+        modes: &RigidModes,
         sizes: Sizes,
         retreat: f64,
         seed: u64,
     ) -> Roadmap {
         let robot = &*problem.robot;
         let links = || vec![Iso3::identity(); robot.links().len()];
-        // The shared PRM*: nodes free without the object (it is tested per contact below).
+        // The shared PRM*: nodes free without the object (it is tested per mode below).
         let mut empty = problem.start.objects.clone();
-        empty[contacts.object()] = far_away();
+        empty[modes.object()] = far_away();
         let nodes: Vec<Vec<f64>> = (0..sizes.nodes as u64)
             .into_par_iter()
             .map_init(links, |buf, i| {
@@ -302,12 +302,12 @@ impl Roadmap {
             .collect();
         let neighbours = free_edges(problem, &nodes, &symmetric(&near), &empty);
 
-        let strata = contacts.strata(&mut stream(seed, Stream::Contact, u64::MAX));
-        let sampled: Vec<ContactState> = (0..sizes.contacts as u64)
+        let strata = modes.strata(&mut stream(seed, Stream::Mode, u64::MAX));
+        let sampled: Vec<Mode> = (0..sizes.modes as u64)
             .into_par_iter()
             .map(|i| {
-                let mut rng = stream(seed, Stream::Contact, i);
-                contacts.sample_stratum(problem, &strata, i as usize, &mut rng)
+                let mut rng = stream(seed, Stream::Mode, i);
+                modes.sample_stratum(problem, &strata, i as usize, &mut rng)
             })
             .collect::<Vec<_>>()
             .into_iter()
@@ -315,42 +315,42 @@ impl Roadmap {
             .collect();
         let valid: Vec<Vec<u64>> = sampled
             .iter()
-            .map(|sigma| validity(problem, contacts, sigma, &nodes))
+            .map(|sigma| validity(problem, modes, sigma, &nodes))
             .collect();
 
         let mut roadmap = Roadmap {
-            scene: scene_key(problem, contacts),
+            scene: scene_key(problem, modes),
             seed,
             sizes,
             retreat,
             nodes,
             neighbours,
-            contacts: sampled,
+            modes: sampled,
             valid,
             transitions: Vec::new(),
             derived: Derived::default(),
         };
-        let placed: Vec<usize> = (0..roadmap.contacts.len())
-            .filter(|&c| roadmap.contacts[c].is_placed())
+        let placed: Vec<usize> = (0..roadmap.modes.len())
+            .filter(|&c| roadmap.modes[c].is_placed())
             .collect();
-        let held: Vec<usize> = (0..roadmap.contacts.len())
-            .filter(|&c| !roadmap.contacts[c].is_placed())
+        let held: Vec<usize> = (0..roadmap.modes.len())
+            .filter(|&c| !roadmap.modes[c].is_placed())
             .collect();
         let pairs: Vec<(usize, usize)> = placed
             .iter()
             .flat_map(|&p| held.iter().map(move |&g| (p, g)))
             .collect();
         roadmap.transitions =
-            roadmap.connect_pairs(problem, contacts, &pairs, seed, Stream::Transition);
+            roadmap.connect_pairs(problem, modes, &pairs, seed, Stream::Transition);
         roadmap
     }
 
     /// Does the roadmap fit `problem` whole — every configuration as long as the robot's
-    /// joints, every index in range, a validity bitset per contact covering every node, every
+    /// joints, every index in range, a validity bitset per mode covering every node, every
     /// transition between a placement and a grasp? A roadmap read from a file may not, and a
     /// query must not index out of it.
     pub fn check_whole(&self, problem: &Problem) -> Result<(), String> {
-        let (dof, n, contacts) = (problem.robot.dof(), self.nodes.len(), self.contacts.len());
+        let (dof, n, modes) = (problem.robot.dof(), self.nodes.len(), self.modes.len());
         if let Some(i) = self.nodes.iter().position(|q| q.len() != dof) {
             return Err(format!(
                 "node {i} has {} joints, the robot {dof}",
@@ -368,27 +368,27 @@ impl Roadmap {
                 return Err(format!("node {i}'s neighbour {j} is not a node"));
             }
         }
-        if self.valid.len() != contacts || self.valid.iter().any(|v| v.len() != n.div_ceil(64)) {
-            return Err("the validity bitsets do not match the contacts and nodes".into());
+        if self.valid.len() != modes || self.valid.iter().any(|v| v.len() != n.div_ceil(64)) {
+            return Err("the validity bitsets do not match the modes and nodes".into());
         }
-        for (c, sigma) in self.contacts.iter().enumerate() {
-            if let ContactState::Placed { support, .. } = sigma
+        for (c, sigma) in self.modes.iter().enumerate() {
+            if let Mode::Placed { support, .. } = sigma
                 && *support >= problem.supports.len()
             {
                 return Err(format!(
-                    "contact {c} rests on support {support}, which the scene lacks"
+                    "mode {c} rests on support {support}, which the scene lacks"
                 ));
             }
         }
         for (t, tr) in self.transitions.iter().enumerate() {
             let whole = tr.q.len() == dof
-                && tr.via.iter().all(|v| v.len() == dof)
-                && tr.contacts.iter().all(|&c| (c as usize) < contacts)
-                && tr.links.iter().flatten().all(|&m| (m as usize) < n);
+                && tr.retreats.iter().all(|v| v.len() == dof)
+                && tr.modes.iter().all(|&c| (c as usize) < modes)
+                && tr.joins.iter().flatten().all(|&m| (m as usize) < n);
             if !whole {
                 return Err(format!("transition {t} refers to what the roadmap lacks"));
             }
-            let [a, b] = tr.contacts.map(|c| self.contacts[c as usize].is_placed());
+            let [a, b] = tr.modes.map(|c| self.modes[c as usize].is_placed());
             if a == b {
                 return Err(format!("transition {t} joins two placements or two grasps"));
             }
@@ -396,12 +396,12 @@ impl Roadmap {
         Ok(())
     }
 
-    /// Prepares the roadmap's queries for changes of contact costing `transition_cost`: the
-    /// shared roadmap's all-pairs path lengths, each contact's least ways between its
+    /// Prepares the roadmap's queries for changes of mode costing `transition_cost`: the
+    /// shared roadmap's all-pairs path lengths, each mode's least ways between its
     /// transitions over them, and per placement every transition side's least cost to reach
     /// it, which a query's bounds are then made of (kept are
-    /// 4 bytes per pair of nodes and per side and placement, and the links; roadmaps of more
-    /// than 8192 nodes keep straight lines within contacts). A query of an unprepared roadmap,
+    /// 4 bytes per pair of nodes and per side and placement, and the joins; roadmaps of more
+    /// than 8192 nodes keep straight lines within modes). A query of an unprepared roadmap,
     /// or of one prepared for another transition cost, computes straight-line bounds itself
     /// and searches far more of the graph. The first preparation holds
     /// for the roadmap and its clones; the roadmap must not change after it. A roadmap that
@@ -412,10 +412,8 @@ impl Roadmap {
         }
         let dof = self.transitions.first().map_or(0, |t| t.q.len());
         let whole = self.transitions.iter().all(|t| {
-            t.contacts
-                .iter()
-                .all(|&c| (c as usize) < self.contacts.len())
-                && t.via.iter().all(|v| v.len() == dof)
+            t.modes.iter().all(|&c| (c as usize) < self.modes.len())
+                && t.retreats.iter().all(|v| v.len() == dof)
         });
         if whole {
             self.derived
@@ -439,32 +437,27 @@ impl Roadmap {
         self.nodes.is_empty()
     }
 
-    /// Is node `n` valid in contact `c`?
+    /// Is node `n` valid in mode `c`?
     pub fn is_valid(&self, c: usize, n: usize) -> bool {
         bit(&self.valid[c], n)
     }
 
-    /// Adds contact `sigma` (for example a query's start) with its node validity; its index.
-    pub fn add_contact(
-        &mut self,
-        problem: &Problem,
-        contacts: &RigidContacts,
-        sigma: ContactState,
-    ) -> usize {
+    /// Adds mode `sigma` (for example a query's start) with its node validity; its index.
+    pub fn add_mode(&mut self, problem: &Problem, modes: &RigidModes, sigma: Mode) -> usize {
         self.valid
-            .push(validity(problem, contacts, &sigma, &self.nodes));
-        self.contacts.push(sigma);
-        self.contacts.len() - 1
+            .push(validity(problem, modes, &sigma, &self.nodes));
+        self.modes.push(sigma);
+        self.modes.len() - 1
     }
 
     /// connectRoadmaps for each pair: up to N_t transition attempts, each success retreating in
-    /// both contacts ([`retreat`]) and joined from there to the k nearest valid nodes of each.
+    /// both modes ([`retreat`]) and joined from there to the k nearest valid nodes of each.
     /// A pair whose first attempts all fail is given up (IK's reach hardly depends on the
     /// seed). Pair `i`'s draws come from stream `(kind, i)`.
     pub(crate) fn connect_pairs(
         &self,
         problem: &Problem,
-        contacts: &RigidContacts,
+        modes: &RigidModes,
         pairs: &[(usize, usize)],
         seed: u64,
         kind: Stream,
@@ -478,25 +471,25 @@ impl Roadmap {
             .enumerate()
             .map_init(links, |buf, (i, &(a, b))| {
                 let mut rng = stream(seed, kind, i as u64);
-                let (sa, sb) = (&self.contacts[a], &self.contacts[b]);
+                let (sa, sb) = (&self.modes[a], &self.modes[b]);
                 let mut out = Vec::new();
                 let mut failed = 0;
                 for _ in 0..tries {
-                    match contacts.sample_transition(problem, sa, sb, &mut rng, buf) {
+                    match modes.sample_transition(problem, sa, sb, &mut rng, buf) {
                         Some(q) => {
-                            let via = [sa, sb].map(|sigma| {
-                                retreat(problem, contacts, sigma, &q, self.retreat, buf)
+                            let retreats = [sa, sb].map(|sigma| {
+                                retreat(problem, modes, sigma, &q, self.retreat, buf)
                                     .unwrap_or_else(|| q.clone())
                             });
                             let side = |s: usize, c: usize| {
-                                nodes.nearest(&via[s], k, |n| self.is_valid(c, n))
+                                nodes.nearest(&retreats[s], k, |n| self.is_valid(c, n))
                             };
-                            let links = [side(0, a), side(1, b)];
+                            let joins = [side(0, a), side(1, b)];
                             out.push(Transition {
-                                links,
-                                via,
+                                joins,
+                                retreats,
                                 q,
-                                contacts: [a as u32, b as u32],
+                                modes: [a as u32, b as u32],
                             });
                         }
                         None => failed += 1,
@@ -564,7 +557,7 @@ fn symmetric(lists: &[Vec<u32>]) -> Vec<Vec<u32>> {
     out
 }
 
-/// Where the robot at transition `q` retreats to in contact `sigma`, `distance` metres: in a
+/// Where the robot at transition `q` retreats to in mode `sigma`, `distance` metres: in a
 /// placement the empty hand backs off along its approach (else straight up), holding the
 /// object it lifts it straight up (else backs off). The first whose inverse kinematics, solved
 /// from `q`, stays near `q` and is valid there and halfway. Links from there to the roadmap
@@ -573,8 +566,8 @@ fn symmetric(lists: &[Vec<u32>]) -> Vec<Vec<u32>> {
 /// object, would cost more than the rest of the build.
 fn retreat(
     problem: &Problem,
-    contacts: &RigidContacts,
-    sigma: &ContactState,
+    modes: &RigidModes,
+    sigma: &Mode,
     q: &[f64],
     distance: f64,
     links: &mut [Iso3],
@@ -601,8 +594,8 @@ fn retreat(
         let r = ik.solve_near(&goal, q, &mut rng)?;
         let half: Vec<f64> = q.iter().zip(&r).map(|(a, b)| 0.5 * (a + b)).collect();
         let ok = joint_distance(q, &r) <= RETREAT_REACH * distance / 0.1
-            && contacts.valid(problem, sigma, &r, links)
-            && contacts.valid(problem, sigma, &half, links);
+            && modes.valid(problem, sigma, &r, links)
+            && modes.valid(problem, sigma, &half, links);
         ok.then_some(r)
     })
 }
@@ -616,18 +609,13 @@ const GIVE_UP: usize = 3;
 
 /// Which nodes are valid with the object in `sigma`: the object's pairs only, the robot being
 /// free already.
-fn validity(
-    problem: &Problem,
-    contacts: &RigidContacts,
-    sigma: &ContactState,
-    nodes: &[Vec<f64>],
-) -> Vec<u64> {
-    let allowed = contacts.allowed(sigma);
+fn validity(problem: &Problem, modes: &RigidModes, sigma: &Mode, nodes: &[Vec<f64>]) -> Vec<u64> {
+    let allowed = modes.allowed(sigma);
     let links = || vec![Iso3::identity(); problem.robot.links().len()];
     let ok: Vec<bool> = nodes
         .par_iter()
         .map_init(links, |buf, q| {
-            contacts.object_free(problem, sigma, q, allowed, buf)
+            modes.object_free(problem, sigma, q, allowed, buf)
         })
         .collect();
     pack(&ok)

@@ -147,8 +147,8 @@ mod tests {
 
     #[test]
     fn the_picture_holds_three_charts_and_is_deterministic() {
-        let svg = render("a <b>", "mopl", &runs(), 3.0);
-        assert_eq!(svg, render("a <b>", "mopl", &runs(), 3.0));
+        let svg = render("a <b>", "mopl_rrt", &runs(), 3.0);
+        assert_eq!(svg, render("a <b>", "mopl_rrt", &runs(), 3.0));
         assert!(svg.starts_with("<svg ") && svg.ends_with("</svg>\n"));
         assert_eq!(svg.matches("<svg ").count(), 4);
         assert_eq!(svg.matches("</svg>").count(), 4);

@@ -152,7 +152,7 @@ pub fn rmr(dir: &Path, figures: &Path) -> Result<String, Failure> {
     let ns: Vec<String> = sweep.iter().map(|(n, _)| n.to_string()).collect();
     let _ = writeln!(
         s,
-        "Size steps n = {} (N_c = 10n contacts, N_i = 100n nodes, N_t = n transition attempts per pair), {runs} runs per task and step, each building its own roadmap; {}.\n",
+        "Size steps n = {} (N_c = 10n modes, N_i = 100n nodes, N_t = n transition attempts per pair), {runs} runs per task and step, each building its own roadmap; {}.\n",
         ns.join(", "),
         at_a_time(sweep.iter().flat_map(|(_, r)| r.iter().flatten()))
     );

@@ -31,11 +31,11 @@ pub fn build(
     let took = started.elapsed().as_secs_f64();
     let edges: usize = roadmap.neighbours.iter().map(Vec::len).sum::<usize>() / 2;
     say!(
-        "{}: roadmap built in {took:.3} s (seed {seed}, n = {}): {} nodes, {edges} edges, {} contacts, {} transitions",
+        "{}: roadmap built in {took:.3} s (seed {seed}, n = {}): {} nodes, {edges} edges, {} modes, {} transitions",
         loaded.name(),
         rmr.params().n,
         roadmap.len(),
-        roadmap.contacts.len(),
+        roadmap.modes.len(),
         roadmap.transitions.len()
     );
     write_roadmap(&roadmap, out)?;

@@ -1,5 +1,5 @@
 //! The shared roadmap's all-pairs path lengths (collisions with the object ignored): a lower
-//! bound of every way between two nodes inside any one contact, which tightens the search's
+//! bound of every way between two nodes inside any one mode, which tightens the search's
 //! bounds where the straight line between a node and a transition is far shorter than the
 //! roadmap's way there.
 
@@ -17,7 +17,7 @@ pub(crate) const MAX_NODES: usize = 8192;
 
 /// Per pair of nodes, the length of the shortest way between them over the shared roadmap's
 /// edges, rounded down to `f32` (infinite when none joins them).
-pub(crate) struct Hops {
+pub(crate) struct PathLengths {
     nodes: usize,
     lengths: Vec<f32>,
 }
@@ -88,11 +88,11 @@ impl Edges {
     }
 }
 
-impl Hops {
+impl PathLengths {
     /// The table of the roadmap of `nodes` and `neighbours` (symmetric), or None when it is
     /// empty, too large or does not hold together: a Dijkstra per node, in parallel (each row
     /// the same whatever the threads).
-    pub(crate) fn new(nodes: &[Vec<f64>], neighbours: &[Vec<u32>]) -> Option<Hops> {
+    pub(crate) fn new(nodes: &[Vec<f64>], neighbours: &[Vec<u32>]) -> Option<PathLengths> {
         let n = nodes.len();
         if n == 0 || n > MAX_NODES {
             return None;
@@ -106,7 +106,7 @@ impl Hops {
                 best.into_iter().map(f32_below)
             })
             .collect();
-        Some(Hops { nodes: n, lengths })
+        Some(PathLengths { nodes: n, lengths })
     }
 
     /// The number of nodes.
@@ -125,21 +125,21 @@ impl Hops {
     }
 }
 
-/// Keeps of the links of `transitions` (a query's docking transitions) in the roadmap's
-/// contacts (those below `contacts`) those whose ways over the roadmap to each other are no
-/// longer than through their side, nearest first. A side whose links the roadmap joins poorly
+/// Keeps of the joins of `transitions` (a query's docking transitions) in the roadmap's
+/// modes (those below `modes`) those whose ways over the roadmap to each other are no
+/// longer than through their side, nearest first. A side whose joins the roadmap joins poorly
 /// would otherwise be a shortcut between them, one the bounds over the roadmap's paths do not
-/// know of. The lengths come from `hops` when given, else from Dijkstras of their own, up to
+/// know of. The lengths come from `lengths` when given, else from Dijkstras of their own, up to
 /// the distance that matters: the same decisions (the same `f32` lengths), so a query searches
 /// the same graph whether its roadmap is prepared or not.
 pub(crate) fn untangle(
     nodes: &[Vec<f64>],
     neighbours: &[Vec<u32>],
-    hops: Option<&Hops>,
-    contacts: usize,
+    lengths: Option<&PathLengths>,
+    modes: usize,
     transitions: &mut [Transition],
 ) {
-    let own = match hops {
+    let own = match lengths {
         Some(_) => None,
         None => match Edges::new(nodes, neighbours) {
             Some(edges) => Some(edges),
@@ -149,21 +149,21 @@ pub(crate) fn untangle(
     let mut best = Vec::new();
     for tr in transitions {
         for s in 0..2 {
-            if tr.contacts[s] as usize >= contacts {
+            if tr.modes[s] as usize >= modes {
                 continue;
             }
-            let via = &tr.via[s];
-            let mut links: Vec<(f64, u32)> = tr.links[s]
+            let via = &tr.retreats[s];
+            let mut joins: Vec<(f64, u32)> = tr.joins[s]
                 .iter()
                 .filter(|&&m| (m as usize) < nodes.len())
                 .map(|&m| (joint_distance(via, &nodes[m as usize]), m))
                 .collect();
-            links.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+            joins.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
             let mut kept: Vec<(f64, u32)> = Vec::new();
-            for (d, m) in links {
-                let fits = match (hops, &own) {
-                    (Some(hops), _) => {
-                        let row = hops.from(m as usize);
+            for (d, m) in joins {
+                let fits = match (lengths, &own) {
+                    (Some(lengths), _) => {
+                        let row = lengths.from(m as usize);
                         kept.iter()
                             .all(|&(e, k)| f64::from(row[k as usize]) <= d + e)
                     }
@@ -182,7 +182,7 @@ pub(crate) fn untangle(
             }
             let mut keep: Vec<u32> = kept.into_iter().map(|k| k.1).collect();
             keep.sort_unstable();
-            tr.links[s] = keep;
+            tr.joins[s] = keep;
         }
     }
 }
@@ -219,7 +219,7 @@ mod tests {
         /// The table holds the shortest paths' lengths (Floyd–Warshall's, within the
         /// rounding), never shorter than the straight line.
         #[test]
-        fn hops_are_shortest_path_lengths(
+        fn path_lengths_are_shortest(
             points in prop::collection::vec((-1.0..1.0f64, -1.0..1.0f64), 1..24),
             pairs in prop::collection::vec((0..24usize, 0..24usize), 0..60),
         ) {
@@ -239,10 +239,10 @@ mod tests {
                     }
                 }
             }
-            let hops = Hops::new(&nodes, &neighbours).unwrap();
+            let lengths = PathLengths::new(&nodes, &neighbours).unwrap();
             for a in 0..n {
                 for b in 0..n {
-                    let (d, w) = (f64::from(hops.from(a)[b]), want[a][b]);
+                    let (d, w) = (f64::from(lengths.from(a)[b]), want[a][b]);
                     prop_assert!(d <= w, "{a} to {b}: {d} above {w}");
                     prop_assert!(d == w || (w - d).abs() <= 1e-6 * (1.0 + w), "{a} to {b}: {d} against {w}");
                     prop_assert!(d >= joint_distance(&nodes[a], &nodes[b]) * (1.0 - 1e-6) - 1e-9);
@@ -250,7 +250,7 @@ mod tests {
             }
         }
 
-        /// Untangling keeps links whose roadmap ways to each other are no longer than through
+        /// Untangling keeps joins whose roadmap ways to each other are no longer than through
         /// their side, the nearest always, and decides the same with the table as without.
         #[test]
         fn untangled_links_are_no_shortcut_with_the_table_or_without(
@@ -262,32 +262,32 @@ mod tests {
             let n = nodes.len();
             let transitions: Vec<Transition> = sides
                 .into_iter()
-                .map(|((x, y), links)| {
-                    let mut links: Vec<u32> = links.into_iter().map(|m| m % n as u32).collect();
-                    links.sort_unstable();
-                    links.dedup();
+                .map(|((x, y), joins)| {
+                    let mut joins: Vec<u32> = joins.into_iter().map(|m| m % n as u32).collect();
+                    joins.sort_unstable();
+                    joins.dedup();
                     Transition {
                         q: vec![x, y],
-                        contacts: [0, 1],
-                        via: [vec![x, y], vec![x, y]],
-                        links: [links.clone(), links],
+                        modes: [0, 1],
+                        retreats: [vec![x, y], vec![x, y]],
+                        joins: [joins.clone(), joins],
                     }
                 })
                 .collect();
-            let hops = Hops::new(&nodes, &neighbours).unwrap();
+            let lengths = PathLengths::new(&nodes, &neighbours).unwrap();
             let (mut with, mut without) = (transitions.clone(), transitions.clone());
-            untangle(&nodes, &neighbours, Some(&hops), 1, &mut with);
+            untangle(&nodes, &neighbours, Some(&lengths), 1, &mut with);
             untangle(&nodes, &neighbours, None, 1, &mut without);
             for ((w, o), t) in with.iter().zip(&without).zip(&transitions) {
-                prop_assert_eq!(&w.links, &o.links);
-                // Contact 1 is the query's own: left alone.
-                prop_assert_eq!(&w.links[1], &t.links[1]);
-                prop_assert_eq!(w.links[0].is_empty(), t.links[0].is_empty());
-                for &a in &w.links[0] {
-                    for &b in &w.links[0] {
-                        let through = joint_distance(&w.via[0], &nodes[a as usize])
-                            + joint_distance(&w.via[0], &nodes[b as usize]);
-                        prop_assert!(f64::from(hops.from(a as usize)[b as usize]) <= through);
+                prop_assert_eq!(&w.joins, &o.joins);
+                // Mode 1 is the query's own: left alone.
+                prop_assert_eq!(&w.joins[1], &t.joins[1]);
+                prop_assert_eq!(w.joins[0].is_empty(), t.joins[0].is_empty());
+                for &a in &w.joins[0] {
+                    for &b in &w.joins[0] {
+                        let through = joint_distance(&w.retreats[0], &nodes[a as usize])
+                            + joint_distance(&w.retreats[0], &nodes[b as usize]);
+                        prop_assert!(f64::from(lengths.from(a as usize)[b as usize]) <= through);
                     }
                 }
             }

@@ -1,4 +1,4 @@
-//! `Mopl`: the bidirectional multi-modal RRT of Algorithm 1 — sample, nearest neighbour (with
+//! `MoplRrt`: the bidirectional multi-modal RRT of Algorithm 1 — sample, nearest neighbour (with
 //! PROJ SAMP candidates for the backward tree), EXTEND through the empty-space planner, extend
 //! the other tree towards the new vertex, swap trees every iteration (unbalanced).
 
@@ -19,10 +19,10 @@ use crate::nn::BucketIndex;
 use crate::shortcut::shortcut_transits;
 use crate::tree::{Edge, Tree};
 
-/// Parameters of [`Mopl`].
+/// Parameters of [`MoplRrt`].
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields, default)]
-pub struct MoplParams {
+pub struct MoplRrtParams {
     /// Distance between successive vertices placed along an extension (coordinate units).
     pub extend_step: f64,
     /// Most primitive applications the empty-space planner chains in one extension.
@@ -50,9 +50,9 @@ pub struct MoplParams {
     pub connect_forward: bool,
 }
 
-impl Default for MoplParams {
+impl Default for MoplRrtParams {
     fn default() -> Self {
-        MoplParams {
+        MoplRrtParams {
             extend_step: 0.35,
             max_chain: 12,
             shortcut_attempts: 100,
@@ -65,14 +65,14 @@ impl Default for MoplParams {
 
 /// The planner.
 #[derive(Debug, Clone)]
-pub struct Mopl {
+pub struct MoplRrt {
     name: String,
-    p: MoplParams,
+    p: MoplRrtParams,
 }
 
-impl Mopl {
+impl MoplRrt {
     /// Checks the parameters and builds the planner, registered as `name`.
-    pub fn new(name: impl Into<String>, p: MoplParams) -> Result<Self, ParamError> {
+    pub fn new(name: impl Into<String>, p: MoplRrtParams) -> Result<Self, ParamError> {
         ParamError::positive("extend_step", p.extend_step)?;
         if p.restart_after == Some(0) {
             return Err(ParamError::new(
@@ -83,7 +83,7 @@ impl Mopl {
         if p.max_chain == 0 {
             return Err(ParamError::new("max_chain", "max_chain must be at least 1"));
         }
-        Ok(Mopl {
+        Ok(MoplRrt {
             name: name.into(),
             p,
         })
@@ -122,7 +122,7 @@ struct Search<'a> {
     problem: &'a Problem,
     sampler: &'a dyn Sampler,
     metric: &'a dyn Metric,
-    p: &'a MoplParams,
+    p: &'a MoplRrtParams,
     rng: Rng,
     ext: Extender<'a>,
     stats: PlanStats,
@@ -361,7 +361,7 @@ fn assemble(edges: &[&Edge]) -> Trajectory {
     Trajectory { segments }
 }
 
-impl Planner for Mopl {
+impl Planner for MoplRrt {
     fn name(&self) -> &str {
         &self.name
     }

@@ -1,6 +1,6 @@
-//! RMR*'s contact states of one rigid object — placements on supports, grasps of a parallel
+//! RMR*'s modes of one rigid object — placements on supports, grasps of a parallel
 //! gripper — and the paper's three primitive operations on them (Section III-B):
-//! `sample_contact`, `sample_free(σ)` and `sample_transition(σ1, σ2)`.
+//! `sample_mode`, `sample_free(σ)` and `sample_transition(σ1, σ2)`.
 //!
 //! Decisions worth knowing:
 //! - The object is a cuboid. It may rest on each face whose half extent equals the upright
@@ -11,7 +11,7 @@
 //!   one of the two face pairs across that approach, either way round, and may sit off the
 //!   object's centre: towards the approach face by `depth` and sideways by `slide` (fractions
 //!   of the half extents). So grasps spread over all six faces, with two continuous offsets.
-//! - Every pose a contact produces is canonical ([`ObjectPose::from_isometry`]), so the same
+//! - Every pose a mode produces is canonical ([`ObjectPose::from_isometry`]), so the same
 //!   rotation always gives the same numbers and plans replay bit for bit.
 
 use mopl_core::collision::{BodyId, CheckScope, CollisionWorld};
@@ -25,9 +25,9 @@ use rand::RngExt;
 use rand::seq::SliceRandom;
 use serde::{Deserialize, Serialize};
 
-/// A contact state σ of the manipulated object.
+/// A mode σ of the manipulated object.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub enum ContactState {
+pub enum Mode {
     /// At rest on support `support` at `pose`.
     Placed {
         /// The object's pose.
@@ -42,10 +42,10 @@ pub enum ContactState {
     },
 }
 
-impl ContactState {
+impl Mode {
     /// True for a placement.
     pub fn is_placed(&self) -> bool {
-        matches!(self, ContactState::Placed { .. })
+        matches!(self, Mode::Placed { .. })
     }
 }
 
@@ -99,9 +99,9 @@ impl GripperParams {
     }
 }
 
-/// The contact states of one cuboid object and the operations RMR* samples them with.
+/// The modes of one cuboid object and the operations RMR* samples them with.
 #[derive(Debug, Clone)]
-pub struct RigidContacts {
+pub struct RigidModes {
     object: usize,
     /// Attitudes of the faces the object may rest on.
     resting: Vec<UnitQuaternion<f64>>,
@@ -120,7 +120,7 @@ pub struct RigidContacts {
     hold: ContactKindId,
 }
 
-/// The orders of a stratified sample of contacts ([`RigidContacts::strata`]): indices into
+/// The orders of a stratified sample of modes ([`RigidModes::strata`]): indices into
 /// the sampled supports, the resting faces and the grasp families.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Strata {
@@ -140,15 +140,15 @@ const TRIES: usize = 100;
 /// the validator's grasp tolerance.
 pub const HOLD_TOLERANCE: f64 = 1e-5;
 
-impl RigidContacts {
-    /// The contacts of object `object` of `problem`, placed on the supports `supports` (all when
+impl RigidModes {
+    /// The modes of object `object` of `problem`, placed on the supports `supports` (all when
     /// empty).
     pub fn new(
         problem: &Problem,
         object: usize,
         gripper: GripperParams,
         supports: Vec<usize>,
-    ) -> Result<RigidContacts, TaskError> {
+    ) -> Result<RigidModes, TaskError> {
         gripper.check().map_err(|e| e.within("gripper"))?;
         let o = problem.objects.get(object).ok_or_else(|| {
             ParamError::new(
@@ -262,7 +262,7 @@ impl RigidContacts {
             .iter()
             .map(|&l| (l, tool_inv * links[l]))
             .collect();
-        Ok(RigidContacts {
+        Ok(RigidModes {
             object,
             resting,
             families,
@@ -287,9 +287,9 @@ impl RigidContacts {
         (self.resting.len(), self.families.len())
     }
 
-    /// A random contact state: a placement or a grasp, with even odds while both exist. `None`
+    /// A random mode: a placement or a grasp, with even odds while both exist. `None`
     /// when no placement free of obstacles was found.
-    pub fn sample_contact(&self, problem: &Problem, rng: &mut Rng) -> Option<ContactState> {
+    pub fn sample_mode(&self, problem: &Problem, rng: &mut Rng) -> Option<Mode> {
         if self.families.is_empty() || rng.random_bool(0.5) {
             self.sample_placement(problem, rng)
         } else {
@@ -312,11 +312,11 @@ impl RigidContacts {
         }
     }
 
-    /// Contact `index` of a stratified sample: even indices are placements, odd ones grasps
+    /// Mode `index` of a stratified sample: even indices are placements, odd ones grasps
     /// (all placements when no grasp fits); placement j rests on the (j mod S)-th support of
     /// `strata` with its ((j div S) mod F)-th face, grasp j is of its (j mod G)-th family;
     /// positions, yaw and offsets are uniform. Every support, face and family gets its share
-    /// of the contacts however few are drawn, where independent draws leave a small sample
+    /// of the modes however few are drawn, where independent draws leave a small sample
     /// without, say, a bottom-up placement in the box; the sample stays dense as it grows, so
     /// the roadmap's guarantees hold.
     pub fn sample_stratum(
@@ -325,7 +325,7 @@ impl RigidContacts {
         strata: &Strata,
         index: usize,
         rng: &mut Rng,
-    ) -> Option<ContactState> {
+    ) -> Option<Mode> {
         if self.families.is_empty() || index % 2 == 0 {
             let j = if self.families.is_empty() {
                 index
@@ -347,7 +347,7 @@ impl RigidContacts {
     /// A placement on a support chosen uniformly (not by area: a goal region as small as the
     /// box's would otherwise get few placements, and fewer still of each face), uniform on it,
     /// its face and yaw uniform, clear of the obstacles.
-    pub fn sample_placement(&self, problem: &Problem, rng: &mut Rng) -> Option<ContactState> {
+    pub fn sample_placement(&self, problem: &Problem, rng: &mut Rng) -> Option<Mode> {
         self.placement(problem, None, rng)
     }
 
@@ -358,7 +358,7 @@ impl RigidContacts {
         problem: &Problem,
         stratum: Option<(usize, usize)>,
         rng: &mut Rng,
-    ) -> Option<ContactState> {
+    ) -> Option<Mode> {
         for _ in 0..TRIES {
             let (si, fi) = stratum.unwrap_or_else(|| {
                 (
@@ -385,24 +385,24 @@ impl RigidContacts {
             ));
             if problem
                 .world
-                .object_obstacle_contact(self.object, &pose)
+                .object_obstacle_collision(self.object, &pose)
                 .is_none()
             {
-                return Some(ContactState::Placed { pose, support });
+                return Some(Mode::Placed { pose, support });
             }
         }
         None
     }
 
     /// A grasp: a family uniformly, its offsets uniformly within the gripper's ranges.
-    pub fn sample_grasp(&self, rng: &mut Rng) -> ContactState {
+    pub fn sample_grasp(&self, rng: &mut Rng) -> Mode {
         self.grasp(None, rng)
     }
 
     /// A grasp of family `family` (or a random one), its offsets uniform.
-    fn grasp(&self, family: Option<usize>, rng: &mut Rng) -> ContactState {
+    fn grasp(&self, family: Option<usize>, rng: &mut Rng) -> Mode {
         let f = &self.families[family.unwrap_or_else(|| rng.random_range(0..self.families.len()))];
-        ContactState::Held {
+        Mode::Held {
             grasp: f.sample(rng),
         }
     }
@@ -412,11 +412,11 @@ impl RigidContacts {
         &self.families
     }
 
-    /// The object's pose with the robot at `q` in contact `sigma`.
-    pub fn object_pose(&self, problem: &Problem, sigma: &ContactState, q: &[f64]) -> ObjectPose {
+    /// The object's pose with the robot at `q` in mode `sigma`.
+    pub fn object_pose(&self, problem: &Problem, sigma: &Mode, q: &[f64]) -> ObjectPose {
         match sigma {
-            ContactState::Placed { pose, .. } => *pose,
-            ContactState::Held { grasp } => {
+            Mode::Placed { pose, .. } => *pose,
+            Mode::Held { grasp } => {
                 ObjectPose::from_isometry(&grasp.object_pose(&problem.robot.tool_pose(q)))
             }
         }
@@ -424,7 +424,7 @@ impl RigidContacts {
 
     /// The configuration of X: the robot at `q`, the object as `sigma` puts it, every other
     /// object at its start.
-    pub fn config(&self, problem: &Problem, sigma: &ContactState, q: &[f64]) -> Config {
+    pub fn config(&self, problem: &Problem, sigma: &Mode, q: &[f64]) -> Config {
         let mut objects = problem.start.objects.clone();
         objects[self.object] = self.object_pose(problem, sigma, q);
         Config {
@@ -433,30 +433,24 @@ impl RigidContacts {
         }
     }
 
-    /// The trajectory's contact label of `sigma`.
-    pub fn contact(&self, sigma: &ContactState) -> Contact {
+    /// The plan's contact (the core's [`Contact`]) of the object in `sigma`.
+    pub fn plan_contact(&self, sigma: &Mode) -> Contact {
         match sigma {
-            ContactState::Placed { .. } => Contact::FREE,
-            ContactState::Held { .. } => Contact::with(self.hold, self.object),
+            Mode::Placed { .. } => Contact::FREE,
+            Mode::Held { .. } => Contact::with(self.hold, self.object),
         }
     }
 
     /// Pairs allowed to touch in `sigma`: the tool and the object it holds.
-    pub fn allowed(&self, sigma: &ContactState) -> &[(BodyId, BodyId)] {
+    pub fn allowed(&self, sigma: &Mode) -> &[(BodyId, BodyId)] {
         match sigma {
-            ContactState::Placed { .. } => &[],
-            ContactState::Held { .. } => &self.held_allowed,
+            Mode::Placed { .. } => &[],
+            Mode::Held { .. } => &self.held_allowed,
         }
     }
 
     /// Is `q` valid in `sigma`: robot and object free of everything?
-    pub fn valid(
-        &self,
-        problem: &Problem,
-        sigma: &ContactState,
-        q: &[f64],
-        links: &mut [Iso3],
-    ) -> bool {
+    pub fn valid(&self, problem: &Problem, sigma: &Mode, q: &[f64], links: &mut [Iso3]) -> bool {
         let c = self.config(problem, sigma, q);
         problem.robot.link_poses(q, links);
         let allowed = self.allowed(sigma);
@@ -473,7 +467,7 @@ impl RigidContacts {
     pub fn object_free(
         &self,
         problem: &Problem,
-        sigma: &ContactState,
+        sigma: &Mode,
         q: &[f64],
         allowed: &[(BodyId, BodyId)],
         links: &mut [Iso3],
@@ -492,7 +486,7 @@ impl RigidContacts {
     pub fn sample_free(
         &self,
         problem: &Problem,
-        sigma: &ContactState,
+        sigma: &Mode,
         rng: &mut Rng,
         links: &mut [Iso3],
     ) -> Option<Vec<f64>> {
@@ -509,14 +503,14 @@ impl RigidContacts {
     pub fn sample_transition(
         &self,
         problem: &Problem,
-        a: &ContactState,
-        b: &ContactState,
+        a: &Mode,
+        b: &Mode,
         rng: &mut Rng,
         links: &mut [Iso3],
     ) -> Option<Vec<f64>> {
         let (place, grasp) = match (a, b) {
-            (ContactState::Placed { pose, .. }, ContactState::Held { grasp })
-            | (ContactState::Held { grasp }, ContactState::Placed { pose, .. }) => (pose, grasp),
+            (Mode::Placed { pose, .. }, Mode::Held { grasp })
+            | (Mode::Held { grasp }, Mode::Placed { pose, .. }) => (pose, grasp),
             _ => return None,
         };
         let tool = grasp.tool_pose(place);
@@ -530,7 +524,7 @@ impl RigidContacts {
         };
         let seed = uniform(problem, rng);
         let q = ik.solve(&goal, &seed, rng)?;
-        let held = ContactState::Held { grasp: *grasp };
+        let held = Mode::Held { grasp: *grasp };
         // The held object's pose follows from the arm; it must be the placement's, or the
         // transition would jump.
         let at = self.object_pose(problem, &held, &q);
@@ -554,7 +548,7 @@ impl RigidContacts {
         objects[self.object] = *place;
         problem
             .world
-            .links_contact(&self.tool_link_ids, links, &objects, &self.held_allowed)
+            .links_collision(&self.tool_link_ids, links, &objects, &self.held_allowed)
             .is_none()
     }
 }

@@ -7,10 +7,10 @@ use mopl_core::{
 use rand::RngExt;
 use serde::Deserialize;
 
-/// Probabilities of [`MoplSampler`]; defaults follow the original settings (the original MOPL task files).
+/// Probabilities of [`FocusSampler`]; defaults follow the original settings (the original MOPL task files).
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields, default)]
-pub struct MoplSamplerParams {
+pub struct FocusSamplerParams {
     /// Probability of focusing an object rather than the robot.
     pub object_focus: f64,
     /// When focusing the robot: probability of its goal configuration (if the goal fixes it).
@@ -31,9 +31,9 @@ pub struct MoplSamplerParams {
     pub mirror_backward: bool,
 }
 
-impl Default for MoplSamplerParams {
+impl Default for FocusSamplerParams {
     fn default() -> Self {
-        MoplSamplerParams {
+        FocusSamplerParams {
             object_focus: 0.6,
             robot_goal: 0.2,
             focus_robot_goal: 0.0,
@@ -47,14 +47,14 @@ impl Default for MoplSamplerParams {
 
 /// The sampler.
 #[derive(Debug, Clone)]
-pub struct MoplSampler {
+pub struct FocusSampler {
     name: String,
-    p: MoplSamplerParams,
+    p: FocusSamplerParams,
 }
 
-impl MoplSampler {
+impl FocusSampler {
     /// Checks the probabilities and builds the sampler, registered as `name`.
-    pub fn new(name: impl Into<String>, p: MoplSamplerParams) -> Result<Self, ParamError> {
+    pub fn new(name: impl Into<String>, p: FocusSamplerParams) -> Result<Self, ParamError> {
         let probs = [
             ("object_focus", p.object_focus),
             ("robot_goal", p.robot_goal),
@@ -80,14 +80,14 @@ impl MoplSampler {
                 ),
             ));
         }
-        Ok(MoplSampler {
+        Ok(FocusSampler {
             name: name.into(),
             p,
         })
     }
 }
 
-impl MoplSampler {
+impl FocusSampler {
     /// With probability 1 / (S + 1), S the number of supports, object `i` held somewhere in the
     /// free-space box and the robot grasping it there (by a primitive that can hold objects,
     /// solving IK from a random configuration); `None` otherwise, or when IK fails.
@@ -151,7 +151,7 @@ impl MoplSampler {
     }
 }
 
-impl TreeSampler for MoplSampler {
+impl TreeSampler for FocusSampler {
     fn sample_for(&self, problem: &Problem, root: TreeRoot, rng: &mut Rng) -> Sample {
         let mirror = self.p.mirror_backward && root == TreeRoot::Goal;
         let n = problem.objects.len();
@@ -192,7 +192,7 @@ impl TreeSampler for MoplSampler {
     }
 }
 
-impl Sampler for MoplSampler {
+impl Sampler for FocusSampler {
     fn name(&self) -> &str {
         &self.name
     }
@@ -253,18 +253,22 @@ mod tests {
 
     #[test]
     fn probabilities_are_checked() {
-        let bad = MoplSamplerParams {
+        let bad = FocusSamplerParams {
             object_focus: 1.5,
             ..Default::default()
         };
         assert!(
-            MoplSampler::new("mopl", bad).unwrap_err().param.as_deref() == Some("object_focus")
+            FocusSampler::new("focus", bad)
+                .unwrap_err()
+                .param
+                .as_deref()
+                == Some("object_focus")
         );
-        let sum = MoplSamplerParams {
+        let sum = FocusSamplerParams {
             goal_object_undefined: 0.7,
             goal_object_goal: 0.7,
             ..Default::default()
         };
-        assert!(MoplSampler::new("mopl", sum).is_err());
+        assert!(FocusSampler::new("focus", sum).is_err());
     }
 }

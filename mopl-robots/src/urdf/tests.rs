@@ -1,0 +1,200 @@
+//! Tests of reading chains from URDF: every loading error names its joint, link or file, and
+//! meshes become convex points or pieces.
+
+use super::*;
+use crate::serial::{SerialChain, SerialChainParams};
+use mopl_core::{CollisionWorld, Robot};
+
+fn err(text: &str, p: SerialChainParams) -> RobotError {
+    SerialChain::from_urdf_str(text, None, p).unwrap_err()
+}
+
+fn two(j1: &str, j2: &str, extra: &str) -> String {
+    format!(
+        r#"<robot name="x"><link name="a"/><link name="b"/><link name="c"/>{extra}
+        <joint name="j1" type="{j1}"><parent link="a"/><child link="b"/>
+            <limit lower="-1" upper="1" velocity="1"/></joint>
+        <joint name="j2" type="{j2}"><parent link="b"/><child link="c"/>
+            <limit lower="-1" upper="1" velocity="1"/></joint></robot>"#
+    )
+}
+
+#[test]
+fn loading_errors() {
+    let d = SerialChainParams::default;
+    let e = SerialChain::from_urdf_file(Path::new("no/such/robot.urdf"), d()).unwrap_err();
+    assert!(
+        matches!(&e, RobotError::MissingFile { path, .. } if path.ends_with("robot.urdf")),
+        "{e}"
+    );
+    assert!(matches!(err("<robot", d()), RobotError::UrdfParse { .. }));
+    let e = err(&two("revolute", "screw", ""), d());
+    assert!(
+        matches!(&e, RobotError::UnknownJointType { joint, kind } if joint == "j2" && kind == "screw"),
+        "{e}"
+    );
+    let e = err(&two("floating", "revolute", ""), d());
+    assert!(
+        matches!(&e, RobotError::UnknownJointType { joint, .. } if joint == "j1"),
+        "{e}"
+    );
+    // Link c under two joints.
+    let extra = r#"<joint name="j3" type="fixed"><parent link="a"/><child link="c"/></joint>"#;
+    let e = err(&two("revolute", "revolute", extra), d());
+    assert!(
+        matches!(&e, RobotError::TwoParents { link, .. } if link == "c"),
+        "{e}"
+    );
+    // a → b → c → a: every link has a parent.
+    let extra = r#"<joint name="j3" type="fixed"><parent link="c"/><child link="a"/></joint>"#;
+    let e = err(&two("revolute", "revolute", extra), d());
+    assert!(matches!(e, RobotError::JointCycle { .. }), "{e}");
+    // A tip that is not below the root.
+    let e = err(
+        &two("revolute", "revolute", r#"<link name="lonely"/>"#),
+        SerialChainParams {
+            root: Some("a".into()),
+            tip: Some("lonely".into()),
+            ..d()
+        },
+    );
+    assert!(matches!(e, RobotError::NoChain { .. }), "{e}");
+    // Two roots: naming the tip is enough to pick one.
+    let ok = SerialChain::from_urdf_str(
+        &two("revolute", "revolute", r#"<link name="lonely"/>"#),
+        None,
+        SerialChainParams {
+            tip: Some("c".into()),
+            ..d()
+        },
+    );
+    assert_eq!(ok.unwrap().dof(), 2);
+    // Two roots and nobody named one.
+    let e = err(
+        &two("revolute", "revolute", r#"<link name="lonely"/>"#),
+        d(),
+    );
+    assert!(matches!(e, RobotError::NoChain { .. }), "{e}");
+    let extra = r#"<joint name="j3" type="fixed"><parent link="b"/><child link="ghost"/></joint>"#;
+    let e = err(&two("revolute", "revolute", extra), d());
+    assert!(
+        matches!(&e, RobotError::UnknownLink { link, .. } if link == "ghost"),
+        "{e}"
+    );
+    // Revolute joints need finite limits.
+    let text = two("revolute", "revolute", "")
+        .replace(r#"lower="-1" upper="1""#, r#"lower="1" upper="-1""#);
+    assert!(matches!(err(&text, d()), RobotError::BadLimits { .. }));
+}
+
+#[test]
+fn mesh_errors_name_link_and_file() {
+    let with_mesh = |file: &str| {
+        format!(
+            r#"<robot name="m"><link name="a"/><link name="b"><collision>
+            <geometry><mesh filename="{file}"/></geometry></collision></link>
+            <joint name="j" type="revolute"><parent link="a"/><child link="b"/>
+            <limit lower="-1" upper="1" velocity="1"/></joint></robot>"#
+        )
+    };
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let e = SerialChain::from_urdf_str(
+        &with_mesh("package://p/hand.dae"),
+        Some(dir),
+        SerialChainParams::default(),
+    )
+    .unwrap_err();
+    assert!(
+        matches!(&e, RobotError::Mesh { link, file, reason } if link == "b" && file == "package://p/hand.dae" && reason.contains("format")),
+        "{e}"
+    );
+    let e = SerialChain::from_urdf_str(
+        &with_mesh("meshes/none.stl"),
+        Some(dir),
+        SerialChainParams::default(),
+    )
+    .unwrap_err();
+    assert!(
+        matches!(&e, RobotError::Mesh { reason, .. } if reason.contains("none.stl")),
+        "{e}"
+    );
+}
+
+#[test]
+fn stl_mesh_becomes_convex_points() {
+    // A tetrahedron in ASCII STL, in a folder of its own, named through `package://`.
+    let dir = std::env::temp_dir().join(format!("mopl-urdf-stl-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("meshes")).unwrap();
+    let v = ["0 0 0", "1 0 0", "0 1 0", "0 0 1"];
+    let mut stl = String::from("solid t\n");
+    for f in [[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]] {
+        stl += "facet normal 0 0 0\nouter loop\n";
+        for i in f {
+            stl += &format!("vertex {}\n", v[i]);
+        }
+        stl += "endloop\nendfacet\n";
+    }
+    stl += "endsolid t\n";
+    std::fs::write(dir.join("meshes/tet.stl"), stl).unwrap();
+    std::fs::write(dir.join("meshes/bad.stl"), "solid nothing useful").unwrap();
+    let text = |file: &str| {
+        format!(
+            r#"<robot name="m"><link name="a"/><link name="b"><collision>
+            <geometry><mesh filename="{file}" scale="2 2 2"/></geometry></collision></link>
+            <joint name="j" type="revolute"><parent link="a"/><child link="b"/>
+            <limit lower="-1" upper="1" velocity="1"/></joint></robot>"#
+        )
+    };
+    let p = SerialChainParams::default;
+    let r = SerialChain::from_urdf_str(&text("package://pkg/meshes/tet.stl"), Some(&dir), p());
+    let e = SerialChain::from_urdf_str(&text("meshes/bad.stl"), Some(&dir), p());
+    std::fs::remove_dir_all(&dir).unwrap();
+    let r = r.unwrap();
+    let Shape::Convex { points } = &r.links()[1].shapes[0].1 else {
+        panic!("not convex: {:?}", r.links()[1].shapes);
+    };
+    assert_eq!(points.len(), 4);
+    assert!(points.contains(&[0.0, 0.0, 2.0]));
+    assert!(CollisionWorld::new(&r, &[], &[]).is_ok());
+    assert!(matches!(e.unwrap_err(), RobotError::Mesh { .. }));
+}
+
+#[test]
+fn obj_mesh_becomes_one_hull_or_convex_pieces() {
+    let dir = std::env::temp_dir().join(format!("mopl-urdf-obj-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("l.obj"), crate::mesh::tests::l_shape_obj()).unwrap();
+    let text = r#"<robot name="m"><link name="a"/><link name="b"><collision>
+        <geometry><mesh filename="l.obj" scale="0.1 0.1 0.1"/></geometry></collision></link>
+        <joint name="j" type="revolute"><parent link="a"/><child link="b"/>
+        <limit lower="-1" upper="1" velocity="1"/></joint></robot>"#;
+    let hull = SerialChain::from_urdf_str(text, Some(&dir), SerialChainParams::default());
+    let split = SerialChain::from_urdf_str(
+        text,
+        Some(&dir),
+        SerialChainParams {
+            meshes: MeshParams {
+                decompose_above: 0.1,
+                ..MeshParams::default()
+            },
+            ..SerialChainParams::default()
+        },
+    );
+    let bad = SerialChain::from_urdf_str(
+        text,
+        Some(&dir),
+        SerialChainParams {
+            meshes: MeshParams {
+                decompose_above: 2.0,
+                ..MeshParams::default()
+            },
+            ..SerialChainParams::default()
+        },
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert_eq!(hull.unwrap().links()[1].shapes.len(), 1);
+    let split = split.unwrap();
+    assert!(split.links()[1].shapes.len() >= 2);
+    assert!(CollisionWorld::new(&split, &[], &[]).is_ok());
+    assert!(bad.unwrap_err().to_string().contains("decompose_above"));
+}
