@@ -164,7 +164,9 @@ impl<'a> Checker<'a> {
         if !self.probes_free(a, b, n, scope, &mut c) {
             return false;
         }
-        let cap = 2.0 * self.displacement(a, b, scope) / n as f64;
+        // A motion that moves nothing is free where it stands: its cap must stay above the 0
+        // that means contact.
+        let cap = (2.0 * self.displacement(a, b, scope) / n as f64).max(f64::MIN_POSITIVE);
         let mut ca = self.clearance(a, scope, cap);
         if ca <= 0.0 {
             return false;
@@ -195,7 +197,7 @@ impl<'a> Checker<'a> {
         let cap = waypoints
             .windows(2)
             .map(|w| 2.0 * self.displacement(&w[0], &w[1], scope))
-            .fold(0.0, f64::max);
+            .fold(f64::MIN_POSITIVE, f64::max);
         let mut ca = self.clearance(first, scope, cap);
         if ca <= 0.0 {
             return false;
@@ -349,7 +351,8 @@ impl<'a> Extender<'a> {
             if current.as_ref().is_none_or(|c| c.0 != i) {
                 // A new contact state: the start's clearance under its scope.
                 let scope = self.checker.scope(&seg.contact);
-                let cap = 2.0 * self.checker.displacement(from, to, &scope) / n as f64;
+                let cap = (2.0 * self.checker.displacement(from, to, &scope) / n as f64)
+                    .max(f64::MIN_POSITIVE);
                 clear = self.checker.clearance(from, &scope, cap);
                 current = Some((i, self.origin(), scope));
                 trail.clear();
@@ -427,5 +430,87 @@ impl<'a> Extender<'a> {
         let id = tree.add(c, tool, Some(parent), Some(Edge { piece, origin }));
         ext.added.push(id);
         id
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use mopl_core::{Contact, IndexBuilder as _, LinearScanBuilder, TreeRoot};
+
+    use super::*;
+    use crate::fixtures::room;
+
+    /// The room's start with the base at (x, y).
+    fn at(problem: &Problem, x: f64, y: f64) -> Config {
+        let mut c = problem.start.clone();
+        c.robot = vec![x, y];
+        c
+    }
+
+    fn tree(problem: &Problem, root: TreeRoot, at: Config) -> Tree {
+        let mut t = Tree::new(root, LinearScanBuilder::new("linear").build());
+        let tool = problem.robot.tool_pose(&at.robot);
+        t.add(at, tool, None, None);
+        t
+    }
+
+    #[test]
+    fn a_forward_extension_stops_before_the_wall_with_vertices_a_step_apart() {
+        let p = room();
+        // Straight through the wall at x ∈ [0.9, 1.1].
+        let (from, to) = (at(&p, 1.6, 0.0), at(&p, 0.0, 0.0));
+        let seg = Segment::line("transit", Contact::FREE, from.clone(), to);
+        let mut ext = Extender::new(&p, 0.2);
+        let mut t = tree(&p, TreeRoot::Start, from);
+        let out = ext.extend(&mut t, 0, &[seg]);
+        assert!(!out.complete);
+        let xs: Vec<f64> = out.added.iter().map(|&v| t.configs[v].robot[0]).collect();
+        // Stopped short of the wall's face less the base's radius, 1.3.
+        let last = *xs.last().expect("some vertices");
+        assert!((1.3..1.6).contains(&last), "{xs:?}");
+        let mut prev = 1.6;
+        for x in xs {
+            assert!(prev - x <= 0.2 + 1e-9, "{prev} to {x}");
+            prev = x;
+        }
+        for v in 0..t.len() {
+            assert!(ext.checker.free_all(&t.configs[v]));
+        }
+    }
+
+    #[test]
+    fn a_backward_extension_is_kept_only_from_its_vertex() {
+        let p = room();
+        // Towards the tree's vertex at (0, 1) from behind the wall: what is kept must end at
+        // the vertex, so checking starts there and stops at the wall.
+        let (from, to) = (at(&p, 1.6, 1.0), at(&p, 0.0, -1.0));
+        let seg = Segment::line("transit", Contact::FREE, from, to.clone());
+        let mut ext = Extender::new(&p, 0.2);
+        let mut t = tree(&p, TreeRoot::Goal, to);
+        let out = ext.extend(&mut t, 0, &[seg]);
+        assert!(!out.complete && !out.added.is_empty());
+        for &v in &out.added {
+            assert!(t.configs[v].robot[0] < 0.7, "{:?}", t.configs[v]);
+        }
+    }
+
+    #[test]
+    fn lines_are_free_both_ways_or_neither_and_clearances_shrink_towards_the_wall() {
+        let p = room();
+        let mut c = Checker::new(&p);
+        let scope = c.scope(&Contact::FREE);
+        let (a, b, d) = (at(&p, 1.6, 0.0), at(&p, 0.0, 0.0), at(&p, 1.6, -1.5));
+        assert!(!c.line_free(&a, &b, &scope) && !c.line_free(&b, &a, &scope));
+        assert!(c.line_free(&a, &d, &scope) && c.line_free(&d, &a, &scope));
+        let far = c.clearance(&at(&p, 1.8, 0.0), &scope, f64::INFINITY);
+        let near = c.clearance(&at(&p, 1.4, 0.0), &scope, f64::INFINITY);
+        assert!(near < far, "{near} {far}");
+        assert!(
+            (near - 0.1).abs() < 1e-9,
+            "0.3 from the wall's face less the radius: {near}"
+        );
+        // A motion that moves nothing is free where its point is.
+        assert!(c.line_free(&a, &a, &scope) && c.path_free(&[d.clone(), d.clone()], &scope));
+        assert_eq!(steps(&a, &b, 0.05), 32);
     }
 }

@@ -11,6 +11,8 @@
 
 pub mod esp;
 pub mod extend;
+#[cfg(test)]
+mod fixtures;
 pub mod focus;
 pub mod metric;
 pub mod mopl_rrt;

@@ -159,6 +159,18 @@ pub(crate) fn iso((xyz, rpy): &XyzRpy) -> Iso3 {
 }
 
 impl SerialChain {
+    /// The built-in KUKA LWR4-like arm ([`KUKA_LWR4_URDF`]), its tool frame at the gripper's
+    /// grasp centre ([`KUKA_LWR4_TOOL`]), solving IK with `ik`.
+    pub fn kuka_lwr4(ik: DlsParams) -> SerialChain {
+        let params = SerialChainParams {
+            tool: KUKA_LWR4_TOOL,
+            ik,
+            ..SerialChainParams::default()
+        };
+        SerialChain::from_urdf_str(KUKA_LWR4_URDF, None, params)
+            .unwrap_or_else(|e| unreachable!("the built-in arm loads: {e}"))
+    }
+
     /// Reads the URDF at `path` (meshes resolve against its folder) and builds the chain.
     pub fn from_urdf_file(
         path: &Path,
