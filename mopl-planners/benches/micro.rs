@@ -16,8 +16,7 @@ use mopl_core::{
 };
 use mopl_planners::nn::BucketIndex;
 use mopl_planners::{SummedMetric, SummedMetricParams};
-use mopl_robots::serial::{KUKA_LWR4_TOOL, KUKA_LWR4_URDF};
-use mopl_robots::{SerialChain, SerialChainParams};
+use mopl_robots::{DlsParams, SerialChain};
 use rand::{RngExt, SeedableRng};
 
 fn main() {
@@ -25,17 +24,7 @@ fn main() {
 }
 
 /// The arm as KUKA TABLE loads it (tool at the grasp centre).
-static KUKA: LazyLock<SerialChain> = LazyLock::new(|| {
-    SerialChain::from_urdf_str(
-        KUKA_LWR4_URDF,
-        None,
-        SerialChainParams {
-            tool: KUKA_LWR4_TOOL,
-            ..SerialChainParams::default()
-        },
-    )
-    .expect("the embedded KUKA URDF loads")
-});
+static KUKA: LazyLock<SerialChain> = LazyLock::new(|| SerialChain::kuka_lwr4(DlsParams::default()));
 
 /// Fixed joint vectors: the start pose (straight up), a pose above the first table, and one that
 /// folds the arm down into the first table.

@@ -116,3 +116,94 @@ pub fn plan_checked(
     out.reached = at_target(&cur, target, robot_free, 0.0);
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use mopl_core::{ObjectPose, Rng};
+    use rand::SeedableRng;
+
+    use super::*;
+    use crate::fixtures::{STAND_OFF, room};
+
+    /// The room's start with the can at (x, 0).
+    fn can_at(problem: &Problem, x: f64) -> Config {
+        let mut c = problem.start.clone();
+        c.objects[0] = ObjectPose::new(x, 0.0, 0.5, 0.0);
+        c
+    }
+
+    #[test]
+    fn chaining_walks_behind_the_can_and_pushes_it_to_the_target() {
+        let p = room();
+        let target = can_at(&p, -0.5);
+        let mut rng = Rng::seed_from_u64(1);
+        let out = plan(
+            &p,
+            &p.start,
+            &target,
+            true,
+            12,
+            &mut PropagateCtx::new(&p, &mut rng),
+        );
+        assert!(out.reached);
+        assert_eq!(out.segments[0].start(), &p.start);
+        for w in out.segments.windows(2) {
+            assert_eq!(w[0].end(), w[1].start(), "segments join exactly");
+        }
+        let end = out.segments.last().expect("a motion").end();
+        assert!(at_target(end, &target, true, p.tolerance));
+        // Pushed from the far side: the base ends the stand-off beyond the can's target.
+        assert!((end.robot[0] - (-0.5 + STAND_OFF)).abs() < 1e-9, "{end:?}");
+        // Empty space: the walk ignores the wall between the base and the can.
+        assert!(!at_target(&p.start, &target, true, p.tolerance));
+    }
+
+    #[test]
+    fn a_motion_used_in_part_ends_the_chain_and_one_refused_gives_the_next_its_turn() {
+        let p = room();
+        let target = can_at(&p, -0.5);
+        let mut rng = Rng::seed_from_u64(2);
+        let mut calls = 0;
+        let out = plan_checked(
+            &p,
+            &p.start,
+            &target,
+            true,
+            12,
+            &mut PropagateCtx::new(&p, &mut rng),
+            &mut |_| {
+                calls += 1;
+                Accepted::Part
+            },
+        );
+        assert_eq!(calls, 1);
+        assert!(!out.reached && !out.segments.is_empty());
+        // Refusing everything: each useful primitive is tried once, then the chain gives up.
+        let mut calls = 0;
+        let out = plan_checked(
+            &p,
+            &p.start,
+            &target,
+            true,
+            12,
+            &mut PropagateCtx::new(&p, &mut rng),
+            &mut |_| {
+                calls += 1;
+                Accepted::Nothing
+            },
+        );
+        // With the robot free only the push is useful (a transit cannot move the can).
+        assert_eq!(calls, 1);
+        assert!(!out.reached && out.segments.is_empty());
+    }
+
+    #[test]
+    fn the_robot_counts_at_the_target_unless_it_is_free() {
+        let p = room();
+        let mut moved = p.start.clone();
+        moved.robot[0] += 0.1;
+        assert!(at_target(&moved, &p.start, true, p.tolerance));
+        assert!(!at_target(&moved, &p.start, false, p.tolerance));
+        assert!(!at_target(&can_at(&p, 0.1), &p.start, true, p.tolerance));
+    }
+}

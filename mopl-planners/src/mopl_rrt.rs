@@ -526,3 +526,6 @@ impl Planner for MoplRrt {
         }
     }
 }
+
+#[cfg(test)]
+mod tests;

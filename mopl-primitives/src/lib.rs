@@ -7,6 +7,8 @@
 //! state, so the validator can re-check every motion independently.
 
 pub mod cartesian;
+#[cfg(test)]
+mod fixtures;
 pub mod grasp;
 pub mod pickup;
 pub mod push;

@@ -157,3 +157,80 @@ impl Primitive for Pickup {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use mopl_core::conformance::{UniformSampler, check_primitive};
+
+    use super::*;
+    use crate::fixtures::{TABLE_Z, can_at, grasp, rng, table};
+    use crate::{TransferRigid, TransferRigidParams, TransitParams};
+
+    fn pickup() -> Pickup {
+        let p = PickupParams { grasp: grasp() };
+        Pickup::new(
+            "pickup",
+            p,
+            Transit::new("transit", TransitParams::default()),
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn a_pickup_reaches_approaches_grasps_and_lifts_the_can() {
+        let p = table(Vec::new());
+        let from = p.start.clone();
+        let towards = can_at(&from, 0.4, -0.1, TABLE_Z);
+        let pk = pickup();
+        assert!(pk.is_useful(&from, &towards, &p));
+        let mut g = rng(1);
+        let mut ctx = PropagateCtx::new(&p, &mut g);
+        let out = pk.propagate(&from, &towards, &mut ctx);
+        assert!(ctx.ik_calls > 0);
+        let hold = p.contact_kinds.id(HOLD).unwrap();
+        let contacts: Vec<Contact> = out.segments.iter().map(|s| s.contact).collect();
+        assert_eq!(
+            contacts,
+            [Contact::FREE, Contact::FREE, Contact::with(hold, 0)],
+            "reach, approach, lift"
+        );
+        // The can rises by the lift with the tool, from where it stood.
+        let lifted = out.segments.last().unwrap().end().objects[0];
+        let start = from.objects[0];
+        assert!(
+            (lifted.z - (start.z + grasp().lift)).abs() < 1e-3,
+            "{lifted:?}"
+        );
+        assert!(
+            (lifted.x - start.x).hypot(lifted.y - start.y) < 1e-3,
+            "{lifted:?}"
+        );
+        // Before the lift the can has not moved.
+        for s in &out.segments[..2] {
+            assert!(s.waypoints.iter().all(|c| c.objects == from.objects));
+        }
+    }
+
+    #[test]
+    fn a_pickup_is_of_no_use_when_nothing_must_move_or_the_can_is_held() {
+        let p = table(Vec::new());
+        let from = p.start.clone();
+        assert!(!pickup().is_useful(&from, &from, &p));
+        // In the air the can rests on no support.
+        let held = can_at(&from, 0.6, 0.1, TABLE_Z + 0.2);
+        assert!(!pickup().is_useful(&held, &from, &p));
+    }
+
+    #[test]
+    fn a_pickup_obeys_the_primitive_laws() {
+        let transfer = TransferRigid::new("transfer_rigid", TransferRigidParams { grasp: grasp() });
+        let transit = Transit::new("transit", TransitParams::default());
+        let p = table(vec![
+            Box::new(transit),
+            Box::new(pickup()),
+            Box::new(transfer.unwrap()),
+        ]);
+        let report = check_primitive(&pickup(), &p, &UniformSampler, &mut rng(4), 6).unwrap();
+        assert!(report.moved > 0, "{report:?}");
+    }
+}

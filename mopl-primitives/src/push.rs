@@ -405,3 +405,105 @@ impl Primitive for Push {
         Propagation { segments, reached }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use mopl_core::conformance::{UniformSampler, check_primitive};
+
+    use super::*;
+    use crate::fixtures::{can_at, floor, rng};
+
+    fn push(max_length: f64) -> Push {
+        let transit = Transit::new("transit", crate::TransitParams::default());
+        let params = PushParams {
+            max_length,
+            ..PushParams::new(0.41)
+        };
+        Push::new("push", params, transit).unwrap()
+    }
+
+    #[test]
+    fn a_push_walks_behind_the_can_and_pushes_it_along_its_line() {
+        let p = floor(Vec::new());
+        let from = p.start.clone();
+        let towards = can_at(&from, 0.8, 0.0, 0.5);
+        let pr = push(2.0);
+        assert!(pr.is_useful(&from, &towards, &p));
+        let out = pr.propagate(&from, &towards, &mut PropagateCtx::new(&p, &mut rng(1)));
+        assert!(!out.segments.is_empty(), "no motion");
+        let last = out.segments.last().unwrap();
+        let push_kind = p.contact_kinds.id(CONTACT).unwrap();
+        assert_eq!(last.contact, Contact::with(push_kind, 0));
+        assert_eq!(last.primitive, "push");
+        // The can ends at the target, the base the stand-off behind it on the line.
+        let end = last.end();
+        assert!(
+            end.objects[0].approx_eq(&towards.objects[0], 1e-9),
+            "{end:?}"
+        );
+        assert!((end.robot[0] - (0.8 - 0.41)).abs() < 1e-9 && end.robot[1].abs() < 1e-9);
+        // Every waypoint of the push keeps the can on the line from its start.
+        for c in &last.waypoints {
+            assert!(c.objects[0].y.abs() < 1e-9 && c.objects[0].x >= -1e-9);
+        }
+        // Segments before the push move only the robot.
+        for s in &out.segments[..out.segments.len() - 1] {
+            assert_eq!(s.contact, Contact::FREE);
+            assert!(s.waypoints.iter().all(|c| c.objects == from.objects));
+        }
+    }
+
+    #[test]
+    fn a_push_stops_at_its_longest_push_and_says_it_did_not_reach() {
+        let p = floor(Vec::new());
+        let from = p.start.clone();
+        let towards = can_at(&from, 1.0, 0.0, 0.5);
+        let out = push(0.25).propagate(&from, &towards, &mut PropagateCtx::new(&p, &mut rng(1)));
+        assert!(!out.reached);
+        let end = out.segments.last().unwrap().end();
+        assert!(
+            (end.objects[0].x - 0.25).abs() < 1e-9,
+            "{:?}",
+            end.objects[0]
+        );
+    }
+
+    #[test]
+    fn a_push_is_of_no_use_off_its_support_or_when_nothing_moves() {
+        let p = floor(Vec::new());
+        let from = p.start.clone();
+        let pr = push(2.0);
+        assert!(!pr.is_useful(&from, &from, &p));
+        // Lifted: pushes keep an object's height.
+        assert!(!pr.is_useful(&from, &can_at(&from, 0.5, 0.0, 0.7), &p));
+        // Turned: pushes keep its yaw.
+        let mut turned = from.clone();
+        turned.objects[0].yaw = 0.5;
+        assert!(!pr.is_useful(&from, &turned, &p));
+    }
+
+    #[test]
+    fn bad_push_parameters_name_themselves() {
+        let transit = || Transit::new("transit", crate::TransitParams::default());
+        let bad = |params: PushParams| Push::new("push", params, transit()).unwrap_err().param;
+        assert_eq!(bad(PushParams::new(0.0)).as_deref(), Some("stand_off"));
+        let long = PushParams {
+            max_length: 0.0,
+            ..PushParams::new(0.4)
+        };
+        assert_eq!(bad(long).as_deref(), Some("max_length"));
+        let joints = PushParams {
+            max_joint_motion: f64::NAN,
+            ..PushParams::new(0.4)
+        };
+        assert_eq!(bad(joints).as_deref(), Some("max_joint_motion"));
+    }
+
+    #[test]
+    fn a_push_obeys_the_primitive_laws() {
+        let transit = Transit::new("transit", crate::TransitParams::default());
+        let p = floor(vec![Box::new(transit), Box::new(push(0.5))]);
+        let report = check_primitive(&push(0.5), &p, &UniformSampler, &mut rng(3), 20).unwrap();
+        assert!(report.moved > 0, "{report:?}");
+    }
+}

@@ -199,3 +199,88 @@ impl Primitive for TransferRigid {
         ctx.solve_ik(&self.p.grasp.goal(pose), seed)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use mopl_core::conformance::{UniformSampler, check_primitive};
+
+    use super::*;
+    use crate::fixtures::{TABLE_Z, can_at, grasp, rng, table};
+    use crate::{Pickup, PickupParams, Transit, TransitParams};
+
+    fn transfer() -> TransferRigid {
+        TransferRigid::new("transfer_rigid", TransferRigidParams { grasp: grasp() }).unwrap()
+    }
+
+    fn pickup() -> Pickup {
+        let p = PickupParams { grasp: grasp() };
+        Pickup::new(
+            "pickup",
+            p,
+            Transit::new("transit", TransitParams::default()),
+        )
+        .unwrap()
+    }
+
+    /// The arm holding the can lifted, after a pickup towards `towards`.
+    fn holding(p: &Problem, towards: &Config) -> Config {
+        let out = pickup().propagate(&p.start, towards, &mut PropagateCtx::new(p, &mut rng(1)));
+        out.segments.last().expect("a pickup").end().clone()
+    }
+
+    #[test]
+    fn a_transfer_carries_lowers_and_releases_the_can_where_asked() {
+        let p = table(Vec::new());
+        let towards = can_at(&p.start, 0.45, -0.1, TABLE_Z);
+        let from = holding(&p, &towards);
+        let tr = transfer();
+        assert!(tr.is_useful(&from, &towards, &p));
+        let out = tr.propagate(&from, &towards, &mut PropagateCtx::new(&p, &mut rng(2)));
+        let hold = p.contact_kinds.id(HOLD).unwrap();
+        let contacts: Vec<Contact> = out.segments.iter().map(|s| s.contact).collect();
+        assert_eq!(
+            contacts,
+            [Contact::with(hold, 0), Contact::FREE],
+            "carry, retreat"
+        );
+        // Placed exactly where asked, and left there by the retreat.
+        let placed = out.segments[0].end().objects[0];
+        assert_eq!(placed, towards.objects[0]);
+        assert!(
+            out.segments[1]
+                .waypoints
+                .iter()
+                .all(|c| c.objects[0] == placed)
+        );
+        // The tool backs off by the approach distance.
+        let robot = &*p.robot;
+        let (a, b) = (
+            robot.tool_pose(&out.segments[1].start().robot),
+            robot.tool_pose(&out.segments[1].end().robot),
+        );
+        let d = (b.translation.vector - a.translation.vector).norm();
+        assert!((d - grasp().approach).abs() < 1e-3, "retreat of {d}");
+    }
+
+    #[test]
+    fn a_transfer_needs_a_held_can_that_must_move() {
+        let p = table(Vec::new());
+        let towards = can_at(&p.start, 0.45, -0.1, TABLE_Z);
+        // At rest on the table: nothing is held.
+        assert!(!transfer().is_useful(&p.start, &towards, &p));
+        let from = holding(&p, &towards);
+        assert!(!transfer().is_useful(&from, &from, &p));
+    }
+
+    #[test]
+    fn a_transfer_obeys_the_primitive_laws() {
+        let transit = Transit::new("transit", TransitParams::default());
+        let p = table(vec![
+            Box::new(transit),
+            Box::new(pickup()),
+            Box::new(transfer()),
+        ]);
+        let report = check_primitive(&transfer(), &p, &UniformSampler, &mut rng(5), 6).unwrap();
+        assert!(report.moved > 0, "{report:?}");
+    }
+}

@@ -73,3 +73,47 @@ impl Primitive for Transit {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use mopl_core::PropagateCtx;
+    use mopl_core::conformance::{UniformSampler, check_primitive};
+
+    use super::*;
+    use crate::fixtures::{can_at, floor, rng};
+
+    fn transit() -> Transit {
+        Transit::new("transit", TransitParams::default())
+    }
+
+    #[test]
+    fn a_transit_drives_straight_to_the_robot_target_and_nowhere_else() {
+        let p = floor(vec![Box::new(transit())]);
+        let from = p.start.clone();
+        let mut towards = from.clone();
+        towards.robot = vec![-1.0, 0.5];
+        let t = transit();
+        assert!(t.is_useful(&from, &towards, &p));
+        let out = t.propagate(&from, &towards, &mut PropagateCtx::new(&p, &mut rng(1)));
+        assert!(out.reached);
+        let [seg] = &out.segments[..] else {
+            panic!("one segment, got {:?}", out.segments);
+        };
+        assert_eq!(seg.contact, Contact::FREE);
+        assert_eq!(seg.primitive, "transit");
+        assert_eq!(seg.waypoints, vec![from.clone(), towards.clone()]);
+        // Nothing to do where the robot already is, and no object can move with it.
+        assert!(!t.is_useful(&from, &from, &p));
+        assert!(!t.is_useful(&from, &can_at(&towards, 1.0, 0.0, 0.5), &p));
+    }
+
+    #[test]
+    fn a_transit_obeys_the_primitive_laws() {
+        let p = floor(vec![Box::new(transit())]);
+        let report = check_primitive(&transit(), &p, &UniformSampler, &mut rng(2), 20).unwrap();
+        assert!(
+            report.moved > 0 && report.reached == report.moved,
+            "{report:?}"
+        );
+    }
+}

@@ -1,10 +1,12 @@
 //! Shared helpers of the workspace-level integration tests in `tests/tests/`: building bundled
-//! scenarios, planning one run with a fixed budget, and finding the repository's files.
+//! scenarios (the one fixture of each), the cube tasks with another planner or size, planning
+//! one run with a fixed budget, and finding the repository's files.
 
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use mopl_core::{Outcome, Termination, Trajectory};
+use mopl_planners::rmr::{RmrStar, RmrStarParams};
 use mopl_scenarios::{Built, Registry};
 
 /// Per-run time budget. Generous on purpose: the seeds the tests use solve in well under a
@@ -20,6 +22,46 @@ pub fn build(scenario: &str) -> Built {
     mopl_scenarios::load(scenario)
         .and_then(|s| s.build(&Registry::with_defaults()))
         .unwrap_or_else(|e| panic!("{scenario} does not build: {e}"))
+}
+
+/// The bundled cube task `k` (`rmr_cube_k`) with `planner` (RON: `(kind: "…", params: (…))`)
+/// in place of its planner entry.
+pub fn cube_task(k: usize, planner: &str) -> Built {
+    let name = format!("rmr_cube_{k}");
+    let text = mopl_scenarios::bundled::get(&name).expect("a bundled cube task");
+    let entry = text
+        .lines()
+        .find(|l| l.trim_start().starts_with("planner:"))
+        .unwrap_or_else(|| panic!("{name} has a planner entry"));
+    build_str(
+        &text.replacen(entry, &format!("    planner: {planner},"), 1),
+        &name,
+    )
+}
+
+/// The cube tasks' RMR* settings with the size step `n` instead of their 25: small roadmaps
+/// solve the single-grasp tasks in a fraction of a second.
+pub fn rmr_params(n: usize) -> RmrStarParams {
+    RmrStarParams {
+        n,
+        placements: vec!["upper".into(), "box".into()],
+        ..RmrStarParams::default()
+    }
+}
+
+/// Bundled cube task `k` planned by RMR* with size step `n`.
+pub fn rmr_cube(k: usize, n: usize) -> Built {
+    cube_task(
+        k,
+        &format!(
+            r#"(kind: "rmr_star", params: (n: {n}, transition_cost: 3.0, placements: ["upper", "box"]))"#
+        ),
+    )
+}
+
+/// RMR* as [`rmr_cube`] configures it.
+pub fn rmr_star(n: usize) -> RmrStar {
+    RmrStar::new("rmr_star", rmr_params(n)).expect("valid parameters")
 }
 
 /// Scenario text built with the default registry; `origin` names it in errors.

@@ -5,18 +5,16 @@
 use mopl_core::cost::check_cost;
 use mopl_core::validate::ValidationOptions;
 use mopl_scenarios::Built;
-use mopl_tests::{build_str, run, solved};
+use mopl_tests::{cube_task, run, solved};
 
 /// Bundled cube task `k` with PTR as its planner (`extra`: more of PTR's parameters).
 fn task(k: usize, extra: &str) -> Built {
-    let name = format!("rmr_cube_{k}");
-    let text = mopl_scenarios::bundled::get(&name).expect("bundled");
-    let rmr = r#"planner: (kind: "rmr_star", params: (n: 25, transition_cost: 3.0, placements: ["upper", "box"])),"#;
-    assert!(text.contains(rmr), "{name} names RMR* as expected");
-    let ptr = format!(
-        r#"planner: (kind: "ptr", params: (transition_cost: 3.0, placements: ["upper", "box"]{extra})),"#
-    );
-    build_str(&text.replace(rmr, &ptr), &name)
+    cube_task(
+        k,
+        &format!(
+            r#"(kind: "ptr", params: (transition_cost: 3.0, placements: ["upper", "box"]{extra}))"#
+        ),
+    )
 }
 
 #[test]

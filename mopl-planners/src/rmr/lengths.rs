@@ -253,7 +253,7 @@ mod tests {
         /// Untangling keeps joins whose roadmap ways to each other are no longer than through
         /// their side, the nearest always, and decides the same with the table as without.
         #[test]
-        fn untangled_links_are_no_shortcut_with_the_table_or_without(
+        fn untangled_joins_are_no_shortcut_with_the_table_or_without(
             points in prop::collection::vec((-1.0..1.0f64, -1.0..1.0f64), 2..16),
             pairs in prop::collection::vec((0..16usize, 0..16usize), 0..40),
             sides in prop::collection::vec(((-1.0..1.0f64, -1.0..1.0f64), prop::collection::vec(0..16u32, 0..6)), 1..6),

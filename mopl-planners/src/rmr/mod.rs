@@ -1,20 +1,65 @@
 //! RMR*, the random manipulation roadmap of Schmitt et al., "Optimal, Sampling-Based
-//! Manipulation Planning" (ICRA 2017): an asymptotically optimal
-//! planner for picking and placing one rigid object, regrasping as often as pays. An offline
-//! phase samples contact states (placements and grasps), one shared PRM* and transitions between
-//! contacts ([`roadmap`]); a query docks the start, searches the cheapest path into the goal
-//! region with lazy collision checks and simplifies it ([`query`]).
+//! Manipulation Planning" (ICRA 2017): an asymptotically optimal planner for picking and
+//! placing one rigid object, regrasping as often as pays, and [`Ptr`], Hauser's Probabilistic
+//! Tree of Roadmaps, the paper's baseline, on the same modes. An offline phase samples modes,
+//! one shared PRM* and transitions between modes ([`roadmap`]); a query docks the start,
+//! searches the cheapest path into the goal region with lazy collision checks and simplifies
+//! it ([`query`]).
 //!
-//! Cost: joint-space path length plus `transition_cost` per change of contact (eq. 1 of the
-//! paper with C_p the Euclidean length and C_t constant).
+//! Cost: joint-space path length plus `transition_cost` per change of mode (eq. 1 of the
+//! paper with C_p the Euclidean length and C_t constant). The motions are straight joint-space
+//! lines with the object resting or held, labelled with the planner's name; no primitive,
+//! sampler or metric of the scenario is used.
+//!
+//! # Words
+//!
+//! - A *mode* σ ([`Mode`]) is a placement of the object on a support or a grasp of it (its
+//!   pose in the tool frame). In the plan a placement is contact `free` and a grasp `hold`.
+//! - A *transition* joins two modes at one configuration; each of its two *sides* has a
+//!   *retreat* (the empty hand backed off along its approach, or the held object lifted) and
+//!   *joins*: the shared roadmap's nearest nodes valid in that side's mode, reached from the
+//!   retreat, so that no join sweeps the fingers through the object.
+//! - The *shared roadmap* is one PRM* without the object; per mode a bit per node says
+//!   whether the node is valid with the object in that mode.
+//!
+//! # How it is built
+//!
+//! - [`modes`]: [`RigidModes`], the cuboid's resting faces and 24 grasp families (approach
+//!   face × closing face pair × way round) with continuous offsets; the paper's three
+//!   operations (`sample_mode`, `sample_free`, `sample_transition`), and stratified samples so
+//!   that a small roadmap misses no support, face or grasp family and favours none.
+//! - [`roadmap`]: [`Roadmap::build`]: the shared PRM* (k-nearest, k = e(1 + 1/d) ln n), its
+//!   edges checked once, continuously, without the object; node validity per mode (the
+//!   object's pairs only); transitions per (placement, grasp) pair. Every draw has a ChaCha
+//!   stream of its own (node i, mode i, pair i) and rayon gathers in index order, so the
+//!   roadmap is the same for any thread count. Its `scene` ([`roadmap::scene_key`]) says what
+//!   it depends on, so one roadmap serves every task of its scene and can be saved.
+//! - `lengths`, `table`, `bounds`: the search heuristic, the graph relaxed with collisions
+//!   ignored. The shared roadmap's all-pairs path lengths; per mode the least way between
+//!   every two transition sides; per placement every side's least cost to reach it (a
+//!   Δ-stepping Dijkstra, once per roadmap and transition cost); a query's bounds are the
+//!   least over its goal placements, with its own start mode bounded straight through its
+//!   docking transitions. Admissible and consistent, checked by property tests against
+//!   Bellman–Ford on random roadmaps.
+//! - `lpa` and [`query`]: the search is Lifelong Planning A* (Koenig, Likhachev and Furcy),
+//!   kept between the rounds of lazy checking: the path found is checked (joins and
+//!   retreats first, screened by their discrete probes, in parallel), the colliding edges
+//!   are dropped, and the search repairs only what went through them. Then random shortcuts
+//!   inside each mode's run, and the trajectory, a held object's poses snapped to the
+//!   placements at a run's ends so that segments meet exactly.
+//! - [`ptr`]: a tree of modes grown from the start, each motion inside a mode an
+//!   RRT-Connect query of its own given a few iterations at a time; the first path into the
+//!   goal, shortcut as RMR*'s.
 
 mod bounds;
-pub mod contact;
-mod hops;
+mod lengths;
 mod lpa;
+pub mod modes;
+pub mod prm;
 pub mod ptr;
 pub mod query;
 pub mod roadmap;
+mod table;
 
 use std::sync::Arc;
 use std::time::Instant;
@@ -24,7 +69,7 @@ use mopl_core::{
 };
 use serde::Deserialize;
 
-pub use contact::{ContactState, GripperParams, RigidContacts, Strata};
+pub use modes::{GripperParams, Mode, RigidModes, Strata};
 pub use ptr::{Ptr, PtrParams};
 pub use query::{QueryOutcome, QueryParams};
 pub use roadmap::{Roadmap, Sizes};
@@ -41,12 +86,12 @@ pub mod figures {
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct RmrStarParams {
-    /// The paper's size step n: N_c = 10n contacts, N_i = 100n nodes, N_t = n transition
-    /// attempts per pair of contacts.
+    /// The paper's size step n: N_c = 10n modes, N_i = 100n nodes, N_t = n transition
+    /// attempts per pair of modes.
     pub n: usize,
-    /// Cost of each change of contact (the paper: 3.0).
+    /// Cost of each change of mode (the paper: 3.0).
     pub transition_cost: f64,
-    /// Random shortcut attempts per contact of the path, the post-processing (0: none).
+    /// Random shortcut attempts per mode of the path, the post-processing (0: none).
     pub shortcuts: usize,
     /// The manipulated object (index into the scenario's objects).
     pub object: usize,
@@ -55,15 +100,15 @@ pub struct RmrStarParams {
     /// Names of the supports placements are sampled on (the paper: the goal regions); all of
     /// the problem's when empty.
     pub placements: Vec<String>,
-    /// How far each transition retreats in both its contacts before it joins their roadmaps
-    /// (m): the empty hand backs off along its approach, the held object is lifted. 0: links
+    /// How far each transition retreats in both its modes before it joins their roadmaps
+    /// (m): the empty hand backs off along its approach, the held object is lifted. 0: joins
     /// start at the transition itself, as in the paper.
     pub retreat: f64,
     /// Searches a query runs that only check the path they find before its searches also
-    /// screen the links and retreats by their discrete probes as they settle them; by default
+    /// screen the joins and retreats by their discrete probes as they settle them; by default
     /// none, `u64::MAX` for purely lazy searches as in the paper. Either way the path found is
     /// checked and the answer is the same, the cheapest path over free edges. Where many
-    /// links collide, screening as they settle drops them before they make a path, in a few
+    /// joins collide, screening as they settle drops them before they make a path, in a few
     /// rounds instead of hundreds (BENCHMARKS.md has the figures).
     pub lazy_rounds: u64,
     /// A roadmap file (written by `mopl roadmap`, relative to the scenario file) to query
@@ -142,9 +187,9 @@ impl RmrStar {
         &self.params
     }
 
-    /// The contact model of `problem`'s object.
-    pub fn contacts(&self, problem: &Problem) -> Result<RigidContacts, TaskError> {
-        contact_model(
+    /// The mode model of `problem`'s object.
+    pub fn modes(&self, problem: &Problem) -> Result<RigidModes, TaskError> {
+        mode_model(
             problem,
             &self.params.placements,
             self.params.object,
@@ -154,10 +199,10 @@ impl RmrStar {
 
     /// The offline phase alone: the roadmap for `problem`'s robot, obstacles and object.
     pub fn build_roadmap(&self, problem: &Problem, seed: u64) -> Result<Roadmap, TaskError> {
-        let contacts = self.contacts(problem)?;
+        let modes = self.modes(problem)?;
         Ok(Roadmap::build(
             problem,
-            &contacts,
+            &modes,
             Sizes::sweep(self.params.n),
             self.params.retreat,
             seed,
@@ -183,14 +228,9 @@ impl RmrStar {
         seed: u64,
         deadline: Option<Instant>,
     ) -> Result<QueryOutcome, TaskError> {
-        let contacts = self.contacts(problem)?;
-        query::query(
-            problem,
-            &contacts,
-            roadmap,
-            &self.query_params(seed, deadline),
-        )
-        .map_err(|e| TaskError::part("objects", e))
+        let modes = self.modes(problem)?;
+        query::query(problem, &modes, roadmap, &self.query_params(seed, deadline))
+            .map_err(|e| TaskError::part("objects", e))
     }
 }
 
@@ -204,12 +244,12 @@ impl Planner for RmrStar {
     }
 
     fn check(&self, problem: &Problem) -> Result<(), TaskError> {
-        let contacts = self.contacts(problem)?;
-        check_task(problem, &contacts, &self.params.gripper)?;
+        let modes = self.modes(problem)?;
+        check_task(problem, &modes, &self.params.gripper)?;
         let Some(r) = &self.roadmap else {
             return Ok(());
         };
-        let key = roadmap::scene_key(problem, &contacts);
+        let key = roadmap::scene_key(problem, &modes);
         if r.scene != key {
             let at = r
                 .scene
@@ -249,7 +289,7 @@ impl Planner for RmrStar {
             trajectory: None,
             stats,
         };
-        let Ok(contacts) = self.contacts(problem) else {
+        let Ok(modes) = self.modes(problem) else {
             return failed(OutcomeKind::Exhausted, stats);
         };
         let mut roadmap = match &self.roadmap {
@@ -259,7 +299,7 @@ impl Planner for RmrStar {
             }
             None => Roadmap::build(
                 problem,
-                &contacts,
+                &modes,
                 Sizes::sweep(self.params.n),
                 self.params.retreat,
                 ctx.seed,
@@ -270,14 +310,13 @@ impl Planner for RmrStar {
         let q0 = Instant::now();
         let result = query::query(
             problem,
-            &contacts,
+            &modes,
             &mut roadmap,
             &self.query_params(ctx.seed, deadline),
         );
         stats.add_extra(figures::QUERY_S, q0.elapsed().as_secs_f64());
         stats.total_s = started.elapsed().as_secs_f64();
-        stats.vertices =
-            (roadmap.len() * roadmap.contacts.len() + roadmap.transitions.len()) as u64;
+        stats.vertices = (roadmap.len() * roadmap.modes.len() + roadmap.transitions.len()) as u64;
         stats.edges = roadmap.neighbours.iter().map(Vec::len).sum::<usize>() as u64 / 2;
         let (q, f) = problem.world.counts();
         (stats.collision_checks, stats.collision_checks_free) = (q, f);
@@ -303,14 +342,14 @@ impl Planner for RmrStar {
     }
 }
 
-/// The contact model of `problem`'s object `object` for a gripper, placements sampled on the
+/// The mode model of `problem`'s object `object` for a gripper, placements sampled on the
 /// supports named (all when none are).
-fn contact_model(
+fn mode_model(
     problem: &Problem,
     placements: &[String],
     object: usize,
     gripper: &GripperParams,
-) -> Result<RigidContacts, TaskError> {
+) -> Result<RigidModes, TaskError> {
     let supports = placements
         .iter()
         .enumerate()
@@ -329,14 +368,14 @@ fn contact_model(
                 })
         })
         .collect::<Result<Vec<_>, _>>()?;
-    RigidContacts::new(problem, object, gripper.clone(), supports)
+    RigidModes::new(problem, object, gripper.clone(), supports)
 }
 
 /// What RMR* and PTR demand of a task: inverse kinematics, an object the gripper can take,
 /// starting on a support, and a robot goal that is all free or all fixed.
 fn check_task(
     problem: &Problem,
-    contacts: &RigidContacts,
+    modes: &RigidModes,
     gripper: &GripperParams,
 ) -> Result<(), TaskError> {
     if problem.robot.ik().is_none() {
@@ -345,8 +384,8 @@ fn check_task(
             "RMR* and PTR sample transitions by inverse kinematics; the robot has none",
         ));
     }
-    let object = contacts.object();
-    if contacts.counts().1 == 0 {
+    let object = modes.object();
+    if modes.counts().1 == 0 {
         return Err(TaskError::part(
             format!("objects[{object}].shape"),
             format!(
@@ -381,11 +420,11 @@ fn robot_goal(problem: &Problem) -> Result<Option<Vec<f64>>, String> {
 }
 
 /// Is `sigma` a placement of `object` in its goal region?
-fn in_goal(problem: &Problem, object: usize, sigma: &ContactState) -> bool {
+fn in_goal(problem: &Problem, object: usize, sigma: &Mode) -> bool {
     match sigma {
-        ContactState::Placed { pose, .. } => {
+        Mode::Placed { pose, .. } => {
             problem.goal.objects[object].accepts(pose, problem.goal.tolerance)
         }
-        ContactState::Held { .. } => false,
+        Mode::Held { .. } => false,
     }
 }

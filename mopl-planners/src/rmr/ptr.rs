@@ -469,3 +469,60 @@ impl Planner for Ptr {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use mopl_core::cost::path_cost;
+    use mopl_core::{PlanContext, Termination, ValidationOptions, validate};
+
+    use super::*;
+    use crate::fixtures::table;
+
+    fn plan(ptr: &Ptr, problem: &Problem, seed: u64) -> Outcome {
+        ptr.plan(&PlanContext {
+            problem,
+            sampler: None,
+            metric: None,
+            index: None,
+            termination: Termination {
+                time_limit: Some(std::time::Duration::from_secs(60)),
+                max_iterations: None,
+                max_vertices: None,
+            },
+            seed,
+        })
+    }
+
+    #[test]
+    fn ptr_plans_a_valid_pick_and_place_the_same_for_a_seed() {
+        let problem = table();
+        let ptr = Ptr::new("ptr", PtrParams::default()).unwrap();
+        ptr.check(&problem).expect("a task PTR takes");
+        for seed in 1..=2 {
+            let o = plan(&ptr, &problem, seed);
+            assert!(o.solved(), "seed {seed}: {:?}", o.kind);
+            let t = o.trajectory.clone().expect("a plan");
+            validate(&problem, &t, &ValidationOptions::default())
+                .unwrap_or_else(|v| panic!("seed {seed}: {v}"));
+            assert!(t.segments.iter().any(|s| s.contact.object == Some(0)));
+            assert!((o.stats.cost.expect("a cost") - path_cost(&t, 3.0)).abs() < 1e-9);
+            assert_eq!(plan(&ptr, &problem, seed).trajectory, o.trajectory);
+        }
+    }
+
+    #[test]
+    fn bad_ptr_parameters_name_themselves() {
+        let bad = |p: PtrParams| Ptr::new("ptr", p).unwrap_err().param;
+        let d = PtrParams::default;
+        assert_eq!(bad(PtrParams { step: 0.0, ..d() }).as_deref(), Some("step"));
+        assert_eq!(
+            bad(PtrParams {
+                goal_bias: 1.5,
+                ..d()
+            })
+            .as_deref(),
+            Some("goal_bias")
+        );
+        assert_eq!(bad(PtrParams { batch: 0, ..d() }).as_deref(), Some("batch"));
+    }
+}

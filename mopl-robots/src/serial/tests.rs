@@ -7,15 +7,7 @@ use proptest::prelude::*;
 use std::f64::consts::FRAC_PI_2;
 
 fn kuka() -> SerialChain {
-    SerialChain::from_urdf_str(
-        KUKA_LWR4_URDF,
-        None,
-        SerialChainParams {
-            tool: KUKA_LWR4_TOOL,
-            ..SerialChainParams::default()
-        },
-    )
-    .unwrap()
+    SerialChain::kuka_lwr4(DlsParams::default())
 }
 
 /// Two links of lengths 1 and 0.5 along x, both turning about z.

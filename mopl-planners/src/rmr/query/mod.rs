@@ -27,7 +27,8 @@ use super::bounds::Bounds;
 use super::lengths::untangle;
 use super::lpa::{Found, Lpa};
 use super::modes::{Mode, RigidModes};
-use super::roadmap::{Nodes, Roadmap, Stream, prm_star_k, stream};
+use super::prm::{Nodes, prm_star_k};
+use super::roadmap::{Roadmap, Stream, stream};
 use super::table::Goalward;
 use crate::extend::Checker;
 
@@ -288,3 +289,6 @@ fn search_and_build(
     out.cost = Some(cost);
     out
 }
+
+#[cfg(test)]
+mod tests;

@@ -1,55 +1,9 @@
-//! Regression tests of scenario error messages: each names the file, line, column and spec path
-//! of the mistake and says what was expected.
+//! Mistakes in the scenario's own fields: syntax, unknown and missing fields, wrong types,
+//! shapes and vectors, positions counted from one.
 
-use mopl_scenarios::{Registry, ScenarioError, bundled, load, load_str};
+use mopl_scenarios::{ScenarioError, load};
 
-/// The error of loading and building `text` as `t.ron`.
-fn error(text: &str) -> ScenarioError {
-    match load_str(text, "t.ron", None).and_then(|s| s.build(&Registry::with_defaults())) {
-        Ok(_) => panic!("expected an error"),
-        Err(e) => e,
-    }
-}
-
-/// `t.ron:LINE:COL` of the `n`-th (0-based) occurrence of `needle` in `text`, counted
-/// independently of the library: lines from newlines, columns in characters.
-fn pos_nth(text: &str, needle: &str, n: usize) -> String {
-    let off = text
-        .match_indices(needle)
-        .nth(n)
-        .unwrap_or_else(|| panic!("`{needle}` not in text"))
-        .0;
-    let before = &text[..off];
-    let line = before.lines().count() + usize::from(before.ends_with('\n') || before.is_empty());
-    let col = before.rsplit('\n').next().unwrap().chars().count() + 1;
-    format!("t.ron:{line}:{col}")
-}
-
-fn pos(text: &str, needle: &str) -> String {
-    pos_nth(text, needle, 0)
-}
-
-/// The four-object bundled scenario with the `n`-th occurrence of `from` replaced by `to`.
-fn edited_nth(from: &str, to: &str, n: usize) -> String {
-    let base = bundled::get("mobile_blocked").unwrap();
-    let (off, _) = base
-        .match_indices(from)
-        .nth(n)
-        .unwrap_or_else(|| panic!("`{from}` not in the scenario"));
-    format!("{}{}{}", &base[..off], to, &base[off + from.len()..])
-}
-
-fn edited(from: &str, to: &str) -> String {
-    edited_nth(from, to, 0)
-}
-
-fn assert_starts(e: &ScenarioError, prefix: &str) {
-    let m = e.to_string();
-    assert!(
-        m.starts_with(prefix),
-        "message:\n  {m}\nexpected to start with:\n  {prefix}"
-    );
-}
+use super::*;
 
 #[test]
 fn positions_are_counted_from_one() {

@@ -1,60 +1,10 @@
-//! Scenario errors not covered by mopl-scenarios/tests/errors.rs: a file on disk gives its
-//! path, line, column and spec path as a structured `Location`; mistakes inside the sampler's,
-//! metric's and planner's parameters, in goal variants and in plugin kinds point at the right
-//! place and say what was expected.
+//! Mistakes inside the plugins' entries: a file on disk gives its path, line, column and spec
+//! path as a structured `Location`; the sampler's, metric's and planner's parameters, goal
+//! variants and plugin kinds point at the right place and say what was expected.
 
-use mopl_scenarios::{Location, Registry, ScenarioError, bundled, load, load_str};
+use mopl_scenarios::{Location, Registry, ScenarioError, bundled, load};
 
-/// The error of loading and building `text` as `t.ron`.
-fn error(text: &str) -> ScenarioError {
-    match load_str(text, "t.ron", None).and_then(|s| s.build(&Registry::with_defaults())) {
-        Ok(_) => panic!("expected an error"),
-        Err(e) => e,
-    }
-}
-
-/// 1-based (line, column) of byte `off` of `text`, counted here, independently of the
-/// library: lines from newlines, columns in characters.
-fn line_col_at(text: &str, off: usize) -> (usize, usize) {
-    let before = &text[..off];
-    let line = before.matches('\n').count() + 1;
-    let col = before.rsplit('\n').next().unwrap().chars().count() + 1;
-    (line, col)
-}
-
-/// (line, column) of the first `inner` inside the first `context`; `context` disambiguates
-/// needles that also occur earlier in the file.
-fn line_col(text: &str, context: &str, inner: &str) -> (usize, usize) {
-    let at = text
-        .find(context)
-        .unwrap_or_else(|| panic!("`{context}` not in the text"));
-    let within = context
-        .find(inner)
-        .unwrap_or_else(|| panic!("`{inner}` not in `{context}`"));
-    line_col_at(text, at + within)
-}
-
-/// `t.ron:LINE:COL` of the first `needle`.
-fn pos(text: &str, needle: &str) -> String {
-    pos_in(text, needle, needle)
-}
-
-/// `t.ron:LINE:COL` of the first `inner` inside the first `context`.
-fn pos_in(text: &str, context: &str, inner: &str) -> String {
-    let (l, c) = line_col(text, context, inner);
-    format!("t.ron:{l}:{c}")
-}
-
-/// The four-object bundled scenario with the first `from` replaced by `to`.
-fn edited(from: &str, to: &str) -> String {
-    let base = bundled::get("mobile_blocked").unwrap();
-    assert!(base.contains(from), "`{from}` not in the scenario");
-    base.replacen(from, to, 1)
-}
-
-fn message(e: &ScenarioError) -> String {
-    e.to_string()
-}
+use super::*;
 
 #[test]
 fn a_file_on_disk_gives_path_line_column_and_spec_path() {

@@ -1,6 +1,7 @@
 //! The catalogue of bad inputs in `tests/bad_inputs/`: every scenario file there is refused,
 //! none panics, and each message — which names the file, line, column and field — is kept as a
-//! snapshot (`tests/tests/snapshots/`), so a change of wording is a reviewed change.
+//! snapshot (`tests/tests/snapshots/bad_inputs__*.snap`), so a change of wording is a
+//! reviewed change.
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::Path;
@@ -75,7 +76,13 @@ fn every_bad_input_is_refused_with_its_message_and_none_panics() {
         }
     }
     assert!(problems.is_empty(), "{}", problems.join("\n"));
-    for (stem, message) in messages {
-        insta::assert_snapshot!(stem, message);
-    }
+    insta::with_settings!({
+        snapshot_path => "../snapshots",
+        prepend_module_to_snapshot => false,
+        omit_expression => true,
+    }, {
+        for (stem, message) in messages {
+            insta::assert_snapshot!(format!("bad_inputs__{stem}"), message);
+        }
+    });
 }

@@ -1,15 +1,11 @@
-//! MOPL on a hand-built MOBILE BLOCKED problem (no scenario file; the settings of the bundled
-//! scenario): plans validate, seeds reproduce, and the bucketed nearest-neighbour index gives
-//! the same search as the linear scan; the checker's path walk is sound.
+//! The MOPL planner on the bundled MOBILE BLOCKED problem, built here with its own planner,
+//! sampler, metric and index settings: plans validate, seeds reproduce, the bucketed
+//! nearest-neighbour index gives the same search as the linear scan, and the checker's path
+//! walk and probes are sound.
 
-use std::sync::Arc;
 use std::time::Duration;
 
-use mopl_core::problem::ProblemParts;
-use mopl_core::{
-    ContactKind, ContactKinds, CoordGoal, Goal, IndexBuilder, Iso3, LinearScanBuilder, Object,
-    ObjectGoal, ObjectPose, PlanContext, Planner, Problem, Shape, Support, Termination, Vec3,
-};
+use mopl_core::{IndexBuilder, LinearScanBuilder, PlanContext, Planner, Problem, Termination};
 use mopl_planners::{
     ApproachParams, BucketIndexBuilder, FocusSampler, FocusSamplerParams, MoplRrt, MoplRrtParams,
     SummedMetric, SummedMetricParams,
@@ -30,81 +26,9 @@ impl NnKind {
         }
     }
 }
-use mopl_primitives::{Push, PushParams, Transit, TransitParams};
-use mopl_robots::{PlanarBase, PlanarBaseParams};
-
-fn boxed(name: &str, x: f64, y: f64, sx: f64, sy: f64) -> (String, Iso3, Shape) {
-    (
-        name.into(),
-        Iso3::translation(x, y, 0.5),
-        Shape::Cuboid {
-            half_extents: [sx / 2.0, sy / 2.0, 0.5],
-        },
-    )
-}
-
+/// The bundled MOBILE BLOCKED problem.
 fn mobile_blocked() -> Problem {
-    let robot = PlanarBase::new(PlanarBaseParams {
-        x: (-2.5, 2.5),
-        y: (-2.5, 2.5),
-        yaw: None,
-        z: 0.5,
-        body: Shape::Sphere { radius: 0.2 },
-    })
-    .unwrap();
-    let obstacles = vec![
-        boxed("wall_n", 0.0, 2.55, 5.2, 0.1),
-        boxed("wall_s", 0.0, -2.55, 5.2, 0.1),
-        boxed("wall_e", 2.55, 0.0, 0.1, 5.2),
-        boxed("wall_w", -2.55, 0.0, 0.1, 5.2),
-        boxed("box_1", -1.0, 0.0, 1.0, 1.0),
-        boxed("box_2", 0.0, -1.0, 1.0, 1.0),
-        boxed("box_3", 1.7, 0.8, 1.0, 1.3),
-    ];
-    let starts = [(-2.0, 0.3), (0.8, -0.1), (-1.5, -1.5), (1.2, 1.9)];
-    let objects = (0..4)
-        .map(|i| Object {
-            name: format!("object_{i}"),
-            shape: Shape::Cylinder {
-                radius: 0.2,
-                half_height: 0.25,
-            },
-        })
-        .collect();
-    let transit = Transit::new("transit", TransitParams::default());
-    let push = Push::new("push", PushParams::new(0.41), transit.clone()).unwrap();
-    let mut goal_objects = vec![ObjectGoal::FREE; 4];
-    goal_objects[2] = ObjectGoal::at(-0.9, -0.9, 0.5);
-    Problem::new(ProblemParts {
-        name: "mobile_blocked".into(),
-        robot: Arc::new(robot),
-        obstacles,
-        objects,
-        supports: vec![Support {
-            name: "floor".into(),
-            x: (-2.5, 2.5),
-            y: (-2.5, 2.5),
-            z: 0.5,
-        }],
-        sampling_box: None,
-        primitives: vec![Box::new(transit), Box::new(push)],
-        contact_kinds: ContactKinds::new([ContactKind::push()]).unwrap(),
-        labels: Vec::new(),
-        start: mopl_core::Config {
-            robot: vec![1.9, 1.9],
-            objects: starts
-                .iter()
-                .map(|&(x, y)| ObjectPose::new(x, y, 0.5, 0.0))
-                .collect(),
-        },
-        goal: Goal {
-            robot: vec![CoordGoal::Fixed(0.0), CoordGoal::Fixed(0.0)],
-            objects: goal_objects,
-            tolerance: 1e-6,
-        },
-        resolution: 0.05,
-    })
-    .unwrap()
+    mopl_tests::build("mobile_blocked").problem
 }
 
 fn run(seed: u64, nn: NnKind) -> mopl_core::Outcome {
@@ -168,8 +92,7 @@ fn run_with(problem: &Problem, seed: u64, nn: NnKind, params: MoplRrtParams) -> 
     })
 }
 
-/// Enough for the seeds below, which solve within 5000 iterations (under a second in the dev
-/// profile); seed 18, for one, needs about 50 000.
+/// Enough for the seeds below; some other seeds need more.
 const MAX_ITERATIONS: u64 = 20_000;
 
 #[test]
@@ -177,7 +100,6 @@ fn solves_mobile_blocked() {
     for seed in [1, 7, 16, 19] {
         let problem = mobile_blocked();
         let o = run_on(&problem, seed, NnKind::Bucketed);
-        let _ = Vec3::zeros();
         assert!(o.solved(), "seed {seed}: {:?} {:?}", o.kind, o.stats);
         let t = o.trajectory.unwrap();
         if let Err(v) = mopl_core::validate(&problem, &t, &Default::default()) {

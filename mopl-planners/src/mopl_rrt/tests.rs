@@ -1,0 +1,95 @@
+//! Tests of the MOPL planner on the room task: plans valid and reproducible, restarts and
+//! forward connections sound, bad parameters and tasks refused.
+
+use mopl_core::{ValidationOptions, validate};
+
+use super::*;
+use crate::fixtures::{plan, room, table};
+
+fn planner(p: MoplRrtParams) -> MoplRrt {
+    MoplRrt::new("mopl_rrt", p).expect("valid parameters")
+}
+
+#[test]
+fn plans_push_the_can_past_the_wall_and_validate() {
+    let problem = room();
+    for seed in 1..=3 {
+        let o = plan(&planner(MoplRrtParams::default()), &problem, seed);
+        assert!(o.solved(), "seed {seed}: {:?} {:?}", o.kind, o.stats);
+        let t = o.trajectory.expect("a plan");
+        validate(&problem, &t, &ValidationOptions::default())
+            .unwrap_or_else(|v| panic!("seed {seed}: {v}"));
+        assert!(problem.goal.contains(t.end().expect("not empty")));
+        // Only pushes move the can, and some segment does.
+        assert!(t.segments.iter().any(|s| s.contact.object == Some(0)));
+        assert_eq!(o.stats.extra(figures::RESTARTS), 0.0);
+    }
+}
+
+#[test]
+fn the_same_seed_gives_the_same_plan_and_search() {
+    let problem = room();
+    let p = planner(MoplRrtParams::default());
+    let (a, b) = (plan(&p, &problem, 7), plan(&p, &problem, 7));
+    assert_eq!(a.trajectory, b.trajectory);
+    assert_eq!(a.stats.iterations, b.stats.iterations);
+    assert_ne!(a.trajectory, plan(&p, &problem, 8).trajectory);
+}
+
+#[test]
+fn connecting_from_the_forward_tree_and_restarting_give_valid_plans() {
+    let problem = room();
+    let p = planner(MoplRrtParams {
+        connect_forward: true,
+        restart_after: Some(30),
+        ..MoplRrtParams::default()
+    });
+    let mut restarted = false;
+    for seed in 1..=4 {
+        let o = plan(&p, &problem, seed);
+        assert!(o.solved(), "seed {seed}: {:?}", o.kind);
+        validate(
+            &problem,
+            &o.trajectory.expect("a plan"),
+            &Default::default(),
+        )
+        .unwrap_or_else(|v| panic!("seed {seed}: {v}"));
+        let restarts = o.stats.extra(figures::RESTARTS);
+        // A restart begins after every 30 fruitless iterations, none after the plan.
+        assert_eq!(
+            restarts,
+            ((o.stats.iterations - 1) / 30) as f64,
+            "seed {seed}"
+        );
+        restarted |= restarts > 0.0;
+    }
+    assert!(
+        restarted,
+        "no seed needed a restart: the test shows nothing"
+    );
+}
+
+#[test]
+fn bad_parameters_and_tasks_are_refused_naming_what_is_wrong() {
+    let bad = |p: MoplRrtParams| MoplRrt::new("m", p).unwrap_err().param;
+    let d = MoplRrtParams::default;
+    let step = MoplRrtParams {
+        extend_step: 0.0,
+        ..d()
+    };
+    assert_eq!(bad(step).as_deref(), Some("extend_step"));
+    let restart = MoplRrtParams {
+        restart_after: Some(0),
+        ..d()
+    };
+    assert_eq!(bad(restart).as_deref(), Some("restart_after"));
+    let chain = MoplRrtParams {
+        max_chain: 0,
+        ..d()
+    };
+    assert_eq!(bad(chain).as_deref(), Some("max_chain"));
+    // The table task lists no primitive: nothing to grow trees with.
+    let e = planner(d()).check(&table()).unwrap_err();
+    assert!(e.to_string().contains("primitives"), "{e}");
+    assert!(planner(d()).check(&room()).is_ok());
+}
