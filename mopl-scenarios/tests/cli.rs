@@ -179,12 +179,11 @@ fn a_benchmark_draws_its_times_lengths_and_success() {
     ]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let picture = std::fs::read_to_string(&svg).unwrap();
-    assert!(picture.contains("mobile_blocked: 3 of 3 runs solved by mopl"));
+    assert!(picture.contains("mobile_blocked: 3 of 3 runs solved by mopl_rrt"));
+    assert!(picture.contains("<title>mobile_blocked: 3 of 3 runs solved by mopl_rrt</title>"));
+    // The three charts' titles, each a text element of its own.
     for chart in ["search time", "path length", "success over time"] {
-        assert!(
-            picture.contains(&format!("<title>{chart}</title>")),
-            "{chart}"
-        );
+        assert!(picture.contains(&format!(">\n{chart}\n</text>")), "{chart}");
     }
     let _ = std::fs::remove_dir_all(&dir);
 }

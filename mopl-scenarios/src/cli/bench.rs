@@ -1,6 +1,6 @@
 //! `mopl bench`: seeds run in parallel on a rayon pool (`--jobs` at a time), every plan
 //! validated, then the Table-I figures over the solved runs as a text table and optionally as
-//! JSON and as a picture (`benchplot`).
+//! JSON and as a picture (`charts::bench_picture`).
 
 use crate::cli::say;
 use std::path::PathBuf;
@@ -12,7 +12,7 @@ use mopl_core::validate::{ValidationOptions, validate};
 use mopl_core::{OutcomeKind, PlanStats};
 use rayon::prelude::*;
 
-use super::benchplot::{self, RunFigures};
+use super::charts::{self, RunFigures};
 use super::commands::{Failure, Limits, Loaded, run};
 use super::report::{BenchReport, rows, summaries, table};
 use crate::Registry;
@@ -227,7 +227,8 @@ pub fn bench(registry: &Registry, a: &BenchArgs) -> Result<ExitCode, Failure> {
                 length_m: r.stats.path_length_m,
             })
             .collect();
-        let picture = benchplot::render(&report.scenario, &report.planner, &runs, report.timeout_s);
+        let picture =
+            charts::bench_picture(&report.scenario, &report.planner, &runs, report.timeout_s);
         std::fs::write(path, picture)
             .map_err(|e| format!("{}: cannot write the picture: {e}", path.display()))?;
         say!("picture written to {}", path.display());

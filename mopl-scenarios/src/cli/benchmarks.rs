@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use serde_json::Value;
 
-use super::chart::{Axis, Chart, Series, render};
+use super::charts::{Axis, Chart, RGBColor, Series};
 use super::commands::Failure;
 
 /// Table I of the MOPL paper for one scenario: timeout (s), success rate (%), and per row key
@@ -288,18 +288,18 @@ pub fn scaling(paths: &[PathBuf], svg: &Path) -> Result<String, Failure> {
             Series {
                 label: "mean planning time (left)".into(),
                 points: rows.iter().map(|r| (r.0, r.4)).collect(),
-                colour: "#1f5fbf",
+                colour: RGBColor(0x1f, 0x5f, 0xbf),
                 axis: Axis::Left,
             },
             Series {
                 label: "solved within the timeout (right)".into(),
                 points: rows.iter().map(|r| (r.0, r.3)).collect(),
-                colour: "#c0392b",
+                colour: RGBColor(0xc0, 0x39, 0x2b),
                 axis: Axis::Right,
             },
         ],
     };
-    std::fs::write(svg, render(&chart))
+    std::fs::write(svg, chart.svg())
         .map_err(|e| format!("{}: cannot write the chart: {e}", svg.display()))?;
     Ok(s)
 }

@@ -6,9 +6,7 @@
 mod args;
 mod bench;
 mod benchmarks;
-mod benchplot;
-mod boxplot;
-mod chart;
+mod charts;
 mod commands;
 mod footprint;
 mod player;

@@ -7,7 +7,7 @@
 use mopl_core::{Config, Contact, Iso3, Problem, Shape, Trajectory};
 use serde::Serialize;
 
-use super::chart::escape;
+use super::svg::escape;
 
 /// The page's markup and style, with `{{TITLE}}`, `{{DATA}}` and `{{SCRIPT}}` to fill.
 const TEMPLATE: &str = include_str!("player.html");

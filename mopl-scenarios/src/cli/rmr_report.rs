@@ -11,13 +11,19 @@ use std::fmt::Write;
 use std::path::Path;
 
 use super::benchmarks::Report;
-use super::boxplot::{self, BoxChart, BoxSeries, Five};
-use super::chart::{Axis, Chart, Series, render};
+use super::charts::{Axis, BoxChart, BoxSeries, Chart, Five, RGBColor, Series};
 use super::commands::Failure;
 
 const TASKS: usize = 7;
-const COLOURS: [&str; 8] = [
-    "#1f5fbf", "#c0392b", "#2e8b57", "#8e44ad", "#d35400", "#16a085", "#7f8c8d", "#333333",
+const COLOURS: [RGBColor; 8] = [
+    RGBColor(0x1f, 0x5f, 0xbf),
+    RGBColor(0xc0, 0x39, 0x2b),
+    RGBColor(0x2e, 0x8b, 0x57),
+    RGBColor(0x8e, 0x44, 0xad),
+    RGBColor(0xd3, 0x54, 0x00),
+    RGBColor(0x16, 0xa0, 0x85),
+    RGBColor(0x7f, 0x8c, 0x8d),
+    RGBColor(0x33, 0x33, 0x33),
 ];
 /// Table II of the paper: mean cost per task for PTR, PTR post-processed, RMR*, RMR*
 /// post-processed (N_c = 250, N_i = 2500, N_t = 25; 30 runs).
@@ -321,7 +327,7 @@ pub fn rmr(dir: &Path, figures: &Path) -> Result<String, Failure> {
     for (file, mut chart) in charts {
         chart.x_label = "size step n (N_c = 10n, N_i = 100n, N_t = n)".into();
         let path = figures.join(file);
-        std::fs::write(&path, render(&chart))
+        std::fs::write(&path, chart.svg())
             .map_err(|e| format!("{}: cannot write the chart: {e}", path.display()))?;
         let _ = writeln!(s, "![{}]({})\n", chart.title, path.display());
     }
@@ -375,7 +381,7 @@ pub fn rmr(dir: &Path, figures: &Path) -> Result<String, Failure> {
     ];
     for (file, chart) in boxes {
         let path = figures.join(file);
-        std::fs::write(&path, boxplot::render(&chart))
+        std::fs::write(&path, chart.svg())
             .map_err(|e| format!("{}: cannot write the chart: {e}", path.display()))?;
         let _ = writeln!(s, "![{}]({})\n", chart.title, path.display());
     }

@@ -63,11 +63,23 @@ impl View {
     }
 }
 
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
+/// Text for XML content and attribute values. Control characters other than tab and newlines
+/// are dropped: XML 1.0 has no way to write them, and one would make the whole file invalid.
+pub(super) fn escape(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&apos;"),
+            '\t' | '\n' | '\r' => out.push(c),
+            c if c.is_control() => {}
+            c => out.push(c),
+        }
+    }
+    out
 }
 
 /// The tool's (x, y) along every segment; each piece is subdivided a little so that curved tool
@@ -516,6 +528,14 @@ mod tests {
                 },
             ],
         }
+    }
+
+    #[test]
+    fn escaping() {
+        assert_eq!(
+            escape("a<b & \"c\" > 'd'\u{0}\te"),
+            "a&lt;b &amp; &quot;c&quot; &gt; &apos;d&apos;\te"
+        );
     }
 
     #[test]

@@ -1,12 +1,11 @@
-//! `mopl bench --svg`: one picture of a benchmark, three charts side by side: box plots of the
-//! solved runs' search time and path length, and the share of all runs solved against time.
-//!
-//! Built from `boxplot` and `chart`, each chart a nested SVG document; the same runs always give
-//! the same bytes.
+//! `mopl bench --svg`: one picture of a benchmark under its headline, three charts side by
+//! side: box plots of the solved runs' search time and path length, and the share of all runs
+//! solved against time.
 
-use super::boxplot::{self, BoxChart, BoxSeries, Five};
-use super::chart::{self, Axis, Chart, HEIGHT, Series, WIDTH, escape};
-use super::stats::Summary;
+use plotters::prelude::RGBColor;
+
+use super::super::stats::Summary;
+use super::{Axis, BoxChart, BoxSeries, Chart, Five, HEIGHT, Series, WIDTH, clean, document};
 
 /// One run of the benchmark as the picture needs it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -19,7 +18,9 @@ pub struct RunFigures {
     pub length_m: f64,
 }
 
-const COLOUR: &str = "#1f5fbf";
+const COLOUR: RGBColor = RGBColor(0x1f, 0x5f, 0xbf);
+/// Height of the headline above the three charts (px).
+const HEADLINE: u32 = 30;
 
 fn five(values: &[f64]) -> Option<Five> {
     if values.is_empty() {
@@ -36,8 +37,8 @@ fn five(values: &[f64]) -> Option<Five> {
 }
 
 /// Box plot of `values` (the solved runs' figure) for `scenario`.
-fn boxes(scenario: &str, planner: &str, title: &str, y_label: &str, values: &[f64]) -> String {
-    boxplot::render(&BoxChart {
+fn boxes(scenario: &str, planner: &str, title: &str, y_label: &str, values: &[f64]) -> BoxChart {
+    BoxChart {
         title: title.into(),
         x_label: "scenario".into(),
         y_label: y_label.into(),
@@ -47,7 +48,7 @@ fn boxes(scenario: &str, planner: &str, title: &str, y_label: &str, values: &[f6
             colour: COLOUR,
             boxes: vec![five(values)],
         }],
-    })
+    }
 }
 
 /// The share of runs solved by each time: a step up at each solved run's time, from 0 at the
@@ -72,55 +73,44 @@ fn success_curve(runs: &[RunFigures], timeout_s: f64) -> Vec<(f64, f64)> {
     points
 }
 
-/// The picture of a benchmark of `planner` on `scenario` with a budget of `timeout_s` per run.
-pub fn render(scenario: &str, planner: &str, runs: &[RunFigures], timeout_s: f64) -> String {
+/// The picture of a benchmark of `planner` on `scenario` with a budget of `timeout_s` per run:
+/// three 640 × 400 px charts under a headline.
+pub fn picture(scenario: &str, planner: &str, runs: &[RunFigures], timeout_s: f64) -> String {
     let solved: Vec<&RunFigures> = runs.iter().filter(|r| r.solved).collect();
     let times: Vec<f64> = solved.iter().map(|r| r.time_s).collect();
     let lengths: Vec<f64> = solved.iter().map(|r| r.length_m).collect();
-    let title = format!(
+    let headline = format!(
         "{scenario}: {} of {} runs solved by {planner}",
         solved.len(),
         runs.len()
     );
-    let charts = [
-        boxes(scenario, planner, "search time", "time [s]", &times),
-        boxes(scenario, planner, "path length", "tool path [m]", &lengths),
-        chart::render(&Chart {
-            title: "success over time".into(),
-            x_label: "time [s]".into(),
-            left_label: "runs solved [%]".into(),
-            right_label: String::new(),
-            left_log: false,
-            right_range: None,
-            series: vec![Series {
-                label: planner.into(),
-                points: success_curve(runs, timeout_s),
-                colour: COLOUR,
-                axis: Axis::Left,
-            }],
-        }),
-    ];
-    let width = WIDTH * charts.len() as f64;
-    let mut s = format!(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{width:.0}\" height=\"{HEIGHT:.0}\" \
-         viewBox=\"0 0 {width:.0} {HEIGHT:.0}\">\n<title>{}</title>\n",
-        escape(&title)
-    );
-    for (i, c) in charts.iter().enumerate() {
-        // Each chart is a document of its own; placed, it keeps its own coordinates.
-        let placed = c.replacen(
-            "<svg ",
-            &format!("<svg x=\"{:.0}\" y=\"0\" ", WIDTH * i as f64),
-            1,
-        );
-        s.push_str(&placed);
-    }
-    s.push_str("</svg>\n");
-    s
+    let time = boxes(scenario, planner, "search time", "time [s]", &times);
+    let length = boxes(scenario, planner, "path length", "tool path [m]", &lengths);
+    let success = Chart {
+        title: "success over time".into(),
+        x_label: "time [s]".into(),
+        left_label: "runs solved [%]".into(),
+        series: vec![Series {
+            label: planner.into(),
+            points: success_curve(runs, timeout_s),
+            colour: COLOUR,
+            axis: Axis::Left,
+        }],
+        ..Chart::default()
+    };
+    document((3 * WIDTH, HEIGHT + HEADLINE), &headline, |root| {
+        let (top, charts) = root.split_vertically(HEADLINE);
+        top.titled(&clean(&headline), super::title())?;
+        let panels = charts.split_evenly((1, 3));
+        time.draw(&panels[0])?;
+        length.draw(&panels[1])?;
+        success.draw(&panels[2])
+    })
 }
 
 #[cfg(test)]
 mod tests {
+    use super::super::tests::{assert_balanced, has_text};
     use super::*;
 
     fn runs() -> Vec<RunFigures> {
@@ -146,15 +136,24 @@ mod tests {
     }
 
     #[test]
-    fn the_picture_holds_three_charts_and_is_deterministic() {
-        let svg = render("a <b>", "mopl_rrt", &runs(), 3.0);
-        assert_eq!(svg, render("a <b>", "mopl_rrt", &runs(), 3.0));
+    fn the_picture_holds_three_charts_under_a_headline_and_is_deterministic() {
+        let svg = picture("a <b>", "mopl_rrt", &runs(), 3.0);
+        assert_eq!(svg, picture("a <b>", "mopl_rrt", &runs(), 3.0));
         assert!(svg.starts_with("<svg ") && svg.ends_with("</svg>\n"));
-        assert_eq!(svg.matches("<svg ").count(), 4);
-        assert_eq!(svg.matches("</svg>").count(), 4);
-        assert!(svg.contains("a &lt;b&gt;: 8 of 10 runs solved by mopl"));
-        assert!(svg.contains("x=\"640\"") && svg.contains("x=\"1280\""));
-        super::super::chart::tests::assert_balanced(&svg);
+        assert!(svg.contains("viewBox=\"0 0 1920 430\""));
+        assert_balanced(&svg);
+        assert!(has_text(&svg, "a &lt;b&gt;: 8 of 10 runs solved by mopl_rrt"));
+        assert!(svg.contains("<title>a &lt;b&gt;: 8 of 10 runs solved by mopl_rrt</title>"));
+        for t in [
+            "search time",
+            "path length",
+            "success over time",
+            "runs solved [%]",
+        ] {
+            assert!(has_text(&svg, t), "{t}");
+        }
+        // Two boxes and their legend swatches.
+        assert_eq!(svg.matches("opacity=\"0.25\"").count(), 4);
     }
 
     #[test]
@@ -163,8 +162,11 @@ mod tests {
             .into_iter()
             .map(|r| RunFigures { solved: false, ..r })
             .collect();
-        let svg = render("s", "p", &none, 1.0);
-        assert_eq!(svg.matches("fill-opacity=\"0.25\"/>").count(), 0);
+        let svg = picture("s", "p", &none, 1.0);
+        assert_balanced(&svg);
+        // Only the legend swatches.
+        assert_eq!(svg.matches("opacity=\"0.25\"").count(), 2);
         assert_eq!(success_curve(&none, 1.0), vec![(0.0, 0.0), (1.0, 0.0)]);
+        assert!(has_text(&svg, "s: 0 of 10 runs solved by p"));
     }
 }
