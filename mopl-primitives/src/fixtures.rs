@@ -12,7 +12,10 @@ use mopl_core::{
 use mopl_robots::{DlsParams, PlanarBase, PlanarBaseParams, SerialChain};
 use rand::SeedableRng;
 
-use crate::{CartesianParams, GraspParams};
+use crate::{
+    CartesianParams, GraspParams, Pickup, PickupParams, TransferRigid, TransferRigidParams,
+    Transit, TransitParams,
+};
 
 /// The can both problems move: radius 3 cm for the arm's fingers, 20 cm for the base.
 fn can(radius: f64, half_height: f64) -> Object {
@@ -126,6 +129,31 @@ pub(crate) fn grasp() -> GraspParams {
             ..CartesianParams::default()
         },
     }
+}
+
+/// A transit.
+pub(crate) fn transit() -> Transit {
+    Transit::new("transit", TransitParams::default())
+}
+
+/// A pickup with [`grasp`].
+pub(crate) fn pickup() -> Pickup {
+    Pickup::new("pickup", PickupParams { grasp: grasp() }, transit()).expect("valid parameters")
+}
+
+/// A rigid transfer with [`grasp`].
+pub(crate) fn transfer() -> TransferRigid {
+    TransferRigid::new("transfer_rigid", TransferRigidParams { grasp: grasp() })
+        .expect("valid parameters")
+}
+
+/// The table with the arm's three primitives.
+pub(crate) fn table_with_primitives() -> Problem {
+    table(vec![
+        Box::new(transit()),
+        Box::new(pickup()),
+        Box::new(transfer()),
+    ])
 }
 
 /// `from` with the can moved to (x, y) at height z.

@@ -163,18 +163,7 @@ mod tests {
     use mopl_core::conformance::{UniformSampler, check_primitive};
 
     use super::*;
-    use crate::fixtures::{TABLE_Z, can_at, grasp, rng, table};
-    use crate::{TransferRigid, TransferRigidParams, TransitParams};
-
-    fn pickup() -> Pickup {
-        let p = PickupParams { grasp: grasp() };
-        Pickup::new(
-            "pickup",
-            p,
-            Transit::new("transit", TransitParams::default()),
-        )
-        .unwrap()
-    }
+    use crate::fixtures::{TABLE_Z, can_at, grasp, pickup, rng, table, table_with_primitives};
 
     #[test]
     fn a_pickup_reaches_approaches_grasps_and_lifts_the_can() {
@@ -223,13 +212,7 @@ mod tests {
 
     #[test]
     fn a_pickup_obeys_the_primitive_laws() {
-        let transfer = TransferRigid::new("transfer_rigid", TransferRigidParams { grasp: grasp() });
-        let transit = Transit::new("transit", TransitParams::default());
-        let p = table(vec![
-            Box::new(transit),
-            Box::new(pickup()),
-            Box::new(transfer.unwrap()),
-        ]);
+        let p = table_with_primitives();
         let report = check_primitive(&pickup(), &p, &UniformSampler, &mut rng(4), 6).unwrap();
         assert!(report.moved > 0, "{report:?}");
     }

@@ -205,22 +205,9 @@ mod tests {
     use mopl_core::conformance::{UniformSampler, check_primitive};
 
     use super::*;
-    use crate::fixtures::{TABLE_Z, can_at, grasp, rng, table};
-    use crate::{Pickup, PickupParams, Transit, TransitParams};
-
-    fn transfer() -> TransferRigid {
-        TransferRigid::new("transfer_rigid", TransferRigidParams { grasp: grasp() }).unwrap()
-    }
-
-    fn pickup() -> Pickup {
-        let p = PickupParams { grasp: grasp() };
-        Pickup::new(
-            "pickup",
-            p,
-            Transit::new("transit", TransitParams::default()),
-        )
-        .unwrap()
-    }
+    use crate::fixtures::{
+        TABLE_Z, can_at, grasp, pickup, rng, table, table_with_primitives, transfer,
+    };
 
     /// The arm holding the can lifted, after a pickup towards `towards`.
     fn holding(p: &Problem, towards: &Config) -> Config {
@@ -274,12 +261,7 @@ mod tests {
 
     #[test]
     fn a_transfer_obeys_the_primitive_laws() {
-        let transit = Transit::new("transit", TransitParams::default());
-        let p = table(vec![
-            Box::new(transit),
-            Box::new(pickup()),
-            Box::new(transfer()),
-        ]);
+        let p = table_with_primitives();
         let report = check_primitive(&transfer(), &p, &UniformSampler, &mut rng(5), 6).unwrap();
         assert!(report.moved > 0, "{report:?}");
     }

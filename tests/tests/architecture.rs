@@ -75,6 +75,13 @@ fn the_workspace_has_the_crates_of_the_design() {
     for name in CRATES.iter().copied().chain(["tests"]) {
         let m = manifest(&repo_root().join(name).join("Cargo.toml"));
         let package = m["package"].as_table().unwrap();
+        assert!(
+            package
+                .get("description")
+                .and_then(Value::as_str)
+                .is_some_and(|d| !d.trim().is_empty()),
+            "{name} has no description"
+        );
         assert_eq!(
             package.get("edition").and_then(|e| e.get("workspace")),
             Some(&Value::Boolean(true)),

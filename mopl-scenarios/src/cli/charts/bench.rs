@@ -142,7 +142,10 @@ mod tests {
         assert!(svg.starts_with("<svg ") && svg.ends_with("</svg>\n"));
         assert!(svg.contains("viewBox=\"0 0 1920 430\""));
         assert_balanced(&svg);
-        assert!(has_text(&svg, "a &lt;b&gt;: 8 of 10 runs solved by mopl_rrt"));
+        assert!(has_text(
+            &svg,
+            "a &lt;b&gt;: 8 of 10 runs solved by mopl_rrt"
+        ));
         assert!(svg.contains("<title>a &lt;b&gt;: 8 of 10 runs solved by mopl_rrt</title>"));
         for t in [
             "search time",

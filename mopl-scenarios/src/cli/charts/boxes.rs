@@ -277,7 +277,7 @@ mod tests {
         assert_eq!(fills(&svg), 5 + 2);
         assert_eq!(medians(&svg), 5 + 1);
         assert_eq!(chart.svg(), svg, "the same chart gives the same bytes");
-        // `MOPL_BOX_EXAMPLE=/tmp/box-example.svg cargo test …` writes the figure out.
+        // `MOPL_BOX_EXAMPLE=box.svg cargo test …` writes the figure out.
         if let Some(path) = std::env::var_os("MOPL_BOX_EXAMPLE") {
             std::fs::write(path, &svg).unwrap();
         }

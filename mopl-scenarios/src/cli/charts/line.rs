@@ -366,7 +366,7 @@ mod tests {
         assert_eq!(circles(&svg, BLUE), 5);
         assert_eq!(circles(&svg, RED), 5);
         assert_eq!(svg, chart.svg(), "deterministic");
-        // `MOPL_CHART_EXAMPLE=/tmp/chart-example.svg cargo test …` writes the figure out.
+        // `MOPL_CHART_EXAMPLE=chart.svg cargo test …` writes the figure out.
         if let Some(path) = std::env::var_os("MOPL_CHART_EXAMPLE") {
             std::fs::write(path, &svg).unwrap();
         }
