@@ -9,7 +9,7 @@
   const frames = data.frames;
   const count = frames.t.length;
   const duration = frames.t[count - 1] || 0;
-  const KIND = { transit: "#1f5fd6", transfer: "#d62728" };
+  const KIND = { transit: "#1f5fd6", transport: "#d62728" };
   const NEAR = 0.02;
 
   document.getElementById("title").textContent = data.title;

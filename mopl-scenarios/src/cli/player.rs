@@ -246,7 +246,7 @@ pub(crate) fn scene(problem: &Problem, plan: Option<&Trajectory>, title: &str) -
                 primitive: s.primitive.clone(),
                 // An object moving or not decides the path's colour.
                 kind: match problem.contact_kinds.get(s.contact.kind) {
-                    Some(k) if k.moves_object() => "transfer",
+                    Some(k) if k.moves_object() => "transport",
                     _ => "transit",
                 },
                 contact: describe(problem, &s.contact),

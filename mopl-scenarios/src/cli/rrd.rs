@@ -1,7 +1,7 @@
 //! `--rrd`: a plan recorded for the Rerun viewer (cargo feature `rerun`, off by default): the
 //! player's scene, each mesh logged once as static data, then on a `plan` timeline the moving
 //! bodies' transforms frame by frame, the tool's path as one line strip per segment (blue in
-//! transits, red in transfers) and the current segment as a text log entry.
+//! transits, red where an object moves) and the current segment as a text log entry.
 
 use std::path::Path;
 
