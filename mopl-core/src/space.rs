@@ -326,6 +326,23 @@ impl Config {
             .filter(move |(_, (a, b))| !a.approx_eq(b, eps))
             .map(|(i, _)| i)
     }
+
+    /// Of the objects that must move to reach `other` (by more than `eps`) and that `keep`
+    /// accepts, the one whose centre is nearest to `point` (ties to the lower index): the
+    /// object a primitive acts on next.
+    pub fn nearest_moved_object(
+        &self,
+        other: &Config,
+        eps: f64,
+        point: &crate::Point3,
+        keep: impl Fn(usize) -> bool,
+    ) -> Option<usize> {
+        self.moved_objects(other, eps)
+            .filter(|&i| keep(i))
+            .map(|i| (i, (self.objects[i].position() - point).norm_squared()))
+            .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))
+            .map(|(i, _)| i)
+    }
 }
 
 /// Euclidean distance between two joint vectors.

@@ -2,8 +2,8 @@
 //! support along the tool axis, close the grasp (its turn about the vertical free) and lift.
 
 use mopl_core::{
-    Config, Contact, ObjectPose, ParamError, Primitive, PrimitiveKind, Problem, PropagateCtx,
-    Propagation, Segment, Vec3,
+    Config, Contact, ObjectPose, ParamError, Point3, Primitive, PrimitiveKind, Problem,
+    PropagateCtx, Propagation, Segment, Vec3,
 };
 use nalgebra::Translation3;
 use serde::Deserialize;
@@ -71,12 +71,9 @@ impl Primitive for Pickup {
     fn propagate(&self, from: &Config, towards: &Config, ctx: &mut PropagateCtx) -> Propagation {
         let problem = ctx.problem;
         let robot = &*problem.robot;
-        let tool = robot.tool_pose(&from.robot).translation.vector;
-        let nearest = from
-            .moved_objects(towards, problem.tolerance)
-            .map(|i| (i, (from.objects[i].position().coords - tool).norm_squared()))
-            .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
-        let (Some((i, _)), Some(hold)) = (nearest, problem.contact_kinds.id(HOLD)) else {
+        let tool = Point3::from(robot.tool_pose(&from.robot).translation.vector);
+        let nearest = from.nearest_moved_object(towards, problem.tolerance, &tool, |_| true);
+        let (Some(i), Some(hold)) = (nearest, problem.contact_kinds.id(HOLD)) else {
             return Propagation::default();
         };
         let g = &self.p.grasp;

@@ -236,17 +236,11 @@ impl Primitive for Push {
     /// Pushes the pushable object nearest to the tool towards its pose in `towards`.
     fn propagate(&self, from: &Config, towards: &Config, ctx: &mut PropagateCtx) -> Propagation {
         let problem = ctx.problem;
-        let tool = problem.robot.tool_pose(&from.robot).translation.vector;
-        let nearest = from
-            .moved_objects(towards, problem.tolerance)
-            .filter(|&i| self.pushable(&from.objects[i], &towards.objects[i], problem))
-            .map(|i| {
-                let o = &from.objects[i];
-                let d = (o.x - tool.x).powi(2) + (o.y - tool.y).powi(2) + (o.z - tool.z).powi(2);
-                (i, d)
-            })
-            .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
-        let (Some((i, _)), Some(kind)) = (nearest, problem.contact_kinds.id(CONTACT)) else {
+        let tool = Point3::from(problem.robot.tool_pose(&from.robot).translation.vector);
+        let nearest = from.nearest_moved_object(towards, problem.tolerance, &tool, |i| {
+            self.pushable(&from.objects[i], &towards.objects[i], problem)
+        });
+        let (Some(i), Some(kind)) = (nearest, problem.contact_kinds.id(CONTACT)) else {
             return Propagation::default();
         };
         let contact = Contact::with(kind, i);

@@ -129,17 +129,11 @@ impl Primitive for Pull {
     /// line of the base with the object in tow.
     fn propagate(&self, from: &Config, towards: &Config, ctx: &mut PropagateCtx) -> Propagation {
         let problem = ctx.problem;
-        let tool = problem.robot.tool_pose(&from.robot).translation.vector;
-        let nearest = from
-            .moved_objects(towards, problem.tolerance)
-            .filter(|&i| self.pullable(&from.objects[i], &towards.objects[i], problem))
-            .map(|i| {
-                let o = &from.objects[i];
-                let d = (o.x - tool.x).powi(2) + (o.y - tool.y).powi(2) + (o.z - tool.z).powi(2);
-                (i, d)
-            })
-            .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
-        let (Some((i, _)), Some(kind), Some(transit)) = (
+        let tool = Point3::from(problem.robot.tool_pose(&from.robot).translation.vector);
+        let nearest = from.nearest_moved_object(towards, problem.tolerance, &tool, |i| {
+            self.pullable(&from.objects[i], &towards.objects[i], problem)
+        });
+        let (Some(i), Some(kind), Some(transit)) = (
             nearest,
             problem.contact_kinds.id(KIND),
             transit_label(problem),

@@ -68,7 +68,13 @@ fn a_pull_plan_validates_without_the_plugin() {
         .build_problem(&Registry::with_defaults())
         .unwrap_or_else(|e| panic!("{e}"));
     // Through a plan file, which names contact kinds (their numbers are each problem's own).
-    let file = PlanFile::new("pull_alcove", "mopl_rrt", 1, &t, &built.problem.contact_kinds);
+    let file = PlanFile::new(
+        "pull_alcove",
+        "mopl_rrt",
+        1,
+        &t,
+        &built.problem.contact_kinds,
+    );
     let t = file
         .trajectory(&stock.contact_kinds)
         .expect("the stock problem knows `pull` from the scenario");
