@@ -108,6 +108,18 @@ pub trait Robot: Send + Sync + Debug {
     fn dof(&self) -> usize {
         self.limits().len()
     }
+    /// The name of degree of freedom `dof` (a URDF joint's name), for messages, plan files
+    /// and pictures; `None` where the robot has no names.
+    fn joint_name(&self, dof: usize) -> Option<&str> {
+        let _ = dof;
+        None
+    }
+    /// Does degree of freedom `dof` turn (its values are angles in radians)? Messages use it
+    /// to recognise values written in degrees; `false` where the robot does not say.
+    fn joint_turns(&self, dof: usize) -> bool {
+        let _ = dof;
+        false
+    }
     /// The links, in the order `link_poses` fills.
     fn links(&self) -> &[Link];
     /// World pose of every link for joint vector `q`, written into `out` (`out.len()` equals the
@@ -124,6 +136,16 @@ pub trait Robot: Send + Sync + Debug {
     fn max_displacement(&self, a: &[f64], b: &[f64]) -> f64;
     /// Pairs of links checked against each other for self-collision.
     fn self_collision_pairs(&self) -> &[(usize, usize)] {
+        &[]
+    }
+    /// Joints of the robot's model that it does not plan for (fingers, a second arm, a head)
+    /// and the values they are held at, for reports; none by default.
+    fn held_joints(&self) -> &[(String, f64)] {
+        &[]
+    }
+    /// Link pairs the model leaves out of the self-collision checks because they always
+    /// touch, for reports; none by default.
+    fn self_collision_exclusions(&self) -> &[(usize, usize)] {
         &[]
     }
     /// Inverse kinematics, where the robot has it.

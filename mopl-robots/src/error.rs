@@ -83,14 +83,41 @@ pub enum RobotError {
         kind: String,
     },
     /// A collision mesh that cannot be used.
-    #[error("link `{link}`: collision mesh `{file}`: {reason}")]
+    #[error("{}link `{link}`: collision mesh `{file}`: {reason}", at_line(.line))]
     Mesh {
         /// The link.
         link: String,
         /// The mesh file as written in the URDF.
         file: String,
+        /// The URDF line that names it.
+        line: Option<usize>,
         /// Why it cannot be used.
         reason: String,
+    },
+    /// A collision mesh that is in none of the places a URDF's mesh may be.
+    #[error(
+        "{}link `{link}`: collision mesh `{uri}` not found; looked for {}{}",
+        at_line(.line), .searched.join(", "), package_hint(.uri)
+    )]
+    MeshNotFound {
+        /// The link.
+        link: String,
+        /// The mesh's name as written in the URDF.
+        uri: String,
+        /// The URDF line that names it.
+        line: Option<usize>,
+        /// Every place looked at, in order.
+        searched: Vec<String>,
+    },
+    /// A joint value of `hold` that cannot be used.
+    #[error("hold: joint `{joint}`: {reason}{}", held_list(.known))]
+    BadHold {
+        /// The joint named.
+        joint: String,
+        /// Why the value cannot be held.
+        reason: String,
+        /// The joints that can be held.
+        known: Vec<String>,
     },
     /// The URDF defines two links, or two joints, of one name.
     #[error("the URDF defines {what} `{name}` twice")]
@@ -119,4 +146,30 @@ pub enum RobotError {
     /// A chain parameter out of its range.
     #[error("{0}")]
     BadParams(String),
+}
+
+fn at_line(line: &Option<usize>) -> String {
+    line.map_or(String::new(), |l| format!("line {l}: "))
+}
+
+/// A `package://` name that was not found is most often a package the scenario did not map.
+fn package_hint(uri: &str) -> String {
+    match uri
+        .strip_prefix("package://")
+        .and_then(|r| r.split_once('/'))
+    {
+        Some((name, _)) => format!(
+            " (map the package in the scenario, `packages: {{\"{name}\": \"FOLDER\"}}`, or put \
+             its parent folder on ROS_PACKAGE_PATH)"
+        ),
+        None => String::new(),
+    }
+}
+
+fn held_list(known: &[String]) -> String {
+    if known.is_empty() {
+        String::new()
+    } else {
+        format!(" (joints that can be held: {})", known.join(", "))
+    }
 }

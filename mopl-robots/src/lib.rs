@@ -10,12 +10,15 @@ pub mod error;
 pub mod ik;
 pub mod limits;
 pub mod mesh;
+pub mod packages;
 pub mod planar;
+mod self_collision;
 pub mod serial;
 mod urdf;
 
 pub use error::RobotError;
 pub use ik::{ChainIk, DlsIk, DlsParams, Kinematics};
 pub use mesh::MeshParams;
+pub use packages::Packages;
 pub use planar::{PlanarBase, PlanarBaseParams};
 pub use serial::{SerialChain, SerialChainParams};

@@ -72,6 +72,13 @@ pub fn load(path: &Path, scale: [f64; 3]) -> Result<Mesh, String> {
     let mut mesh = match ext.as_deref() {
         Some("stl") => read_stl(path)?,
         Some("obj") => read_obj(path)?,
+        Some("dae") => {
+            return Err(format!(
+                "{}: COLLADA meshes (`.dae`) are not read; convert it to STL or OBJ \
+                 (for example `assimp export FILE.dae FILE.obj`)",
+                path.display()
+            ));
+        }
         other => {
             return Err(format!(
                 "{}: unknown mesh format `{}` (STL and OBJ meshes are read)",
@@ -279,7 +286,7 @@ pub(crate) mod tests {
     fn unknown_format_and_missing_file_are_errors() {
         let dae = temp_file("hand.dae", "<COLLADA/>");
         let e = load(&dae, [1.0; 3]).unwrap_err();
-        assert!(e.contains("unknown mesh format `.dae`"), "{e}");
+        assert!(e.contains("COLLADA meshes (`.dae`) are not read"), "{e}");
         let e = load(Path::new("no/such/mesh.obj"), [1.0; 3]).unwrap_err();
         assert!(e.contains("no such file"), "{e}");
     }

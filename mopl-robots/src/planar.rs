@@ -98,6 +98,14 @@ impl Robot for PlanarBase {
         &self.limits
     }
 
+    fn joint_name(&self, dof: usize) -> Option<&str> {
+        (dof < self.limits.len()).then(|| ["x", "y", "yaw"][dof])
+    }
+
+    fn joint_turns(&self, dof: usize) -> bool {
+        dof == 2 && self.limits.len() > 2
+    }
+
     fn links(&self) -> &[Link] {
         &self.links
     }

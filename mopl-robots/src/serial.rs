@@ -3,9 +3,11 @@
 //! loop, the geometric Jacobian of the tool frame and a conservative motion bound for
 //! continuous checking.
 
+use std::collections::BTreeMap;
 use std::path::Path;
 
 use crate::mesh::MeshParams;
+use crate::packages::Packages;
 use mopl_core::robot::{IkGoal, InverseKinematics, JointLimit, Link, Robot};
 use mopl_core::{Iso3, Rng, Vec3};
 use nalgebra::{Matrix6xX, Quaternion, Translation3, UnitQuaternion};
@@ -22,6 +24,15 @@ pub const KUKA_LWR4_URDF: &str = include_str!("../robots/kuka_lwr4.urdf");
 /// (`robots/meka_torso_arm.urdf`, MEKA CLEAN-UP): 3 torso and 7 arm joints; its tool frame is
 /// the link `grasp`, the chain's tip. No meshes, so it needs no `base_dir`.
 pub const MEKA_TORSO_ARM_URDF: &str = include_str!("../robots/meka_torso_arm.urdf");
+
+/// The project's Franka Emika Panda (`robots/panda.urdf`): the published kinematics and limits,
+/// collision cylinders and spheres of the project's own, the hand and its two fingers (the
+/// second mimics the first). No meshes, so it needs no `base_dir`. Its tool centre point is
+/// [`PANDA_TOOL`] from the tip `panda_hand`.
+pub const PANDA_URDF: &str = include_str!("../robots/panda.urdf");
+
+/// The Panda's tool centre point: 0.1034 m beyond the hand frame, between the fingertips.
+pub const PANDA_TOOL: XyzRpy = ([0.0, 0.0, 0.1034], [0.0; 3]);
 
 /// The KUKA arm's tool frame (the grasp centre): 0.285 m beyond the flange, link `link_7`.
 pub const KUKA_LWR4_TOOL: XyzRpy = ([0.0, 0.0, 0.285], [0.0; 3]);
@@ -50,9 +61,16 @@ pub struct SerialChainParams {
     #[serde(default)]
     pub base: XyzRpy,
     /// Two links are checked against each other for self-collision only when more than this many
-    /// moving joints separate them: neighbours touch at their joint by construction.
+    /// moving joints separate them: neighbours touch at their joint by construction. Pairs that
+    /// touch in every one of a sample of configurations are left out as well (see
+    /// [`Robot::self_collision_exclusions`]).
     #[serde(default = "default_skip")]
     pub self_collision_skip: usize,
+    /// Values (rad or m) of joints off the planned chain (fingers, a second arm, a head), by
+    /// URDF joint name. A joint not named is held at its zero brought within its limits, or as
+    /// its `mimic` rule says.
+    #[serde(default)]
+    pub hold: BTreeMap<String, f64>,
     /// Settings of the damped-least-squares inverse kinematics the chain offers.
     #[serde(default)]
     pub ik: DlsParams,
@@ -80,6 +98,7 @@ impl Default for SerialChainParams {
             tool: ([0.0; 3], [0.0; 3]),
             base: ([0.0; 3], [0.0; 3]),
             self_collision_skip: default_skip(),
+            hold: BTreeMap::new(),
             ik: DlsParams::default(),
             meshes: MeshParams::default(),
             limit_margin: 0.0,
@@ -134,9 +153,17 @@ impl Joint {
 pub struct SerialChain {
     name: String,
     limits: Vec<JointLimit>,
-    /// Chain order: `links[0]` is the root, `links[i + 1]` the child of `joints[i]`.
+    /// Chain order: `links[0]` is the root, `links[i + 1]` the child of `joints[i]`; then the
+    /// links off the chain, `links[joints.len() + 1 + k]` placed by `branches[k]`.
     links: Vec<Link>,
     joints: Vec<Joint>,
+    /// Links off the chain: parent link and the fixed offset from it.
+    branches: Vec<(usize, Iso3)>,
+    /// Joints off the chain and their held values.
+    held: Vec<(String, f64)>,
+    /// Link pairs left out of self-collision checks because they touched in every sampled
+    /// configuration.
+    always_touching: Vec<(usize, usize)>,
     joint_names: Vec<String>,
     /// For each degree of freedom, the index of its joint.
     dof_joint: Vec<usize>,
@@ -171,23 +198,42 @@ impl SerialChain {
             .unwrap_or_else(|e| unreachable!("the built-in arm loads: {e}"))
     }
 
-    /// Reads the URDF at `path` (meshes resolve against its folder) and builds the chain.
+    /// Reads the URDF at `path` (meshes beside it) and builds the chain.
     pub fn from_urdf_file(
         path: &Path,
         params: SerialChainParams,
     ) -> Result<SerialChain, RobotError> {
+        SerialChain::from_urdf_file_with(path, &Packages::new(), params)
+    }
+
+    /// Reads the URDF at `path` and builds the chain; `package://` meshes are looked for
+    /// through `packages`, then beside the URDF.
+    pub fn from_urdf_file_with(
+        path: &Path,
+        packages: &Packages,
+        params: SerialChainParams,
+    ) -> Result<SerialChain, RobotError> {
         let text = crate::urdf::read_file(path)?;
-        SerialChain::from_urdf_str(&text, path.parent(), params).map_err(|e| RobotError::InFile {
+        SerialChain::build(&text, path.parent(), packages, params).map_err(|e| RobotError::InFile {
             path: path.to_path_buf(),
             source: Box::new(e),
         })
     }
 
     /// Builds the chain from URDF text; `base_dir` is where relative and `package://` mesh names
-    /// are looked up.
+    /// are looked up (as beside a URDF file there).
     pub fn from_urdf_str(
         text: &str,
         base_dir: Option<&Path>,
+        params: SerialChainParams,
+    ) -> Result<SerialChain, RobotError> {
+        SerialChain::build(text, base_dir, &Packages::new(), params)
+    }
+
+    fn build(
+        text: &str,
+        urdf_dir: Option<&Path>,
+        packages: &Packages,
         params: SerialChainParams,
     ) -> Result<SerialChain, RobotError> {
         params.meshes.check().map_err(RobotError::BadParams)?;
@@ -197,12 +243,17 @@ impl SerialChain {
                 params.limit_margin
             )));
         }
+        let sources = crate::urdf::Sources {
+            urdf_dir,
+            packages,
+            meshes: &params.meshes,
+            hold: &params.hold,
+        };
         let chain = crate::urdf::chain(
             text,
-            base_dir,
             params.root.as_deref(),
             params.tip.as_deref(),
-            &params.meshes,
+            &sources,
         )?;
         let mut joints = Vec::with_capacity(chain.joints.len());
         let mut joint_names = Vec::with_capacity(chain.joints.len());
@@ -227,14 +278,31 @@ impl SerialChain {
             joint_names.push(j.name);
         }
         let links = chain.links;
+        let branches: Vec<(usize, Iso3)> = chain
+            .branches
+            .iter()
+            .map(|b| (b.parent, b.offset))
+            .collect();
+        // Each link's chain link: itself on the chain, else the one its branch hangs from.
+        let on_chain = joints.len() + 1;
+        let mut anchor: Vec<usize> = (0..on_chain).collect();
+        for &(parent, _) in &branches {
+            anchor.push(anchor[parent]);
+        }
         let tool = iso(&params.tool);
-        let reach = reach(&links, &joints, &limits, &tool);
+        let reach = reach(
+            &links, on_chain, &branches, &anchor, &joints, &limits, &tool,
+        );
         let last_moving = joints.iter().rposition(|j| j.motion != Motion::Fixed);
-        let tool_links = (last_moving.map_or(0, |k| k + 1)..links.len()).collect();
+        let first_tool = last_moving.map_or(0, |k| k + 1);
+        let tool_links = (0..links.len())
+            .filter(|&l| anchor[l] >= first_tool)
+            .collect();
         let mut pairs = Vec::new();
         for a in 0..links.len() {
             for b in a + 1..links.len() {
-                let between = joints[a..b]
+                let (lo, hi) = (anchor[a].min(anchor[b]), anchor[a].max(anchor[b]));
+                let between = joints[lo..hi]
                     .iter()
                     .filter(|j| j.motion != Motion::Fixed)
                     .count();
@@ -246,11 +314,14 @@ impl SerialChain {
                 }
             }
         }
-        Ok(SerialChain {
+        let mut robot = SerialChain {
             name: params.name.unwrap_or(chain.name),
             limits,
             links,
             joints,
+            branches,
+            held: chain.held,
+            always_touching: Vec::new(),
             joint_names,
             dof_joint,
             base: iso(&params.base),
@@ -259,7 +330,12 @@ impl SerialChain {
             pairs,
             reach,
             ik: DlsIk { params: params.ik },
-        })
+        };
+        robot.always_touching = crate::self_collision::always_touching(&robot);
+        robot
+            .pairs
+            .retain(|p| robot.always_touching.binary_search(p).is_err());
+        Ok(robot)
     }
 
     /// Names of the chain's joints, fixed ones included, from the root out.
@@ -330,24 +406,35 @@ impl SerialChain {
 /// For each degree of freedom, a bound on the distance from its joint's origin to any point of
 /// any link beyond it (and the tool point), valid in every configuration: the lengths of the fixed
 /// offsets along the chain (plus the full travel of prismatic joints on the way) and each link's
-/// own extent. Prismatic joints move every point by exactly their travel, so theirs is 1.
-fn reach(links: &[Link], joints: &[Joint], limits: &[JointLimit], tool: &Iso3) -> Vec<f64> {
-    let extent: Vec<f64> = links
-        .iter()
-        .enumerate()
-        .map(|(i, l)| {
-            let own = l
-                .shapes
-                .iter()
-                .map(|(p, s)| p.translation.vector.norm() + s.bounding_radius())
-                .fold(0.0, f64::max);
-            if i + 1 == links.len() {
-                own.max(tool.translation.vector.norm())
-            } else {
-                own
-            }
-        })
-        .collect();
+/// own extent, a chain link's extent covering the links that hang from it off the chain.
+/// Prismatic joints move every point by exactly their travel, so theirs is 1.
+fn reach(
+    links: &[Link],
+    on_chain: usize,
+    branches: &[(usize, Iso3)],
+    anchor: &[usize],
+    joints: &[Joint],
+    limits: &[JointLimit],
+    tool: &Iso3,
+) -> Vec<f64> {
+    let own = |l: &Link| {
+        l.shapes
+            .iter()
+            .map(|(p, s)| p.translation.vector.norm() + s.bounding_radius())
+            .fold(0.0, f64::max)
+    };
+    let mut extent: Vec<f64> = links[..on_chain].iter().map(own).collect();
+    if let Some(last) = extent.last_mut() {
+        *last = last.max(tool.translation.vector.norm());
+    }
+    // A branch link's frame lies within the sum of the offsets from its chain link.
+    let mut from_anchor = vec![0.0; links.len()];
+    for (k, (parent, offset)) in branches.iter().enumerate() {
+        let l = on_chain + k;
+        from_anchor[l] = from_anchor[*parent] + offset.translation.vector.norm();
+        let a = anchor[l];
+        extent[a] = extent[a].max(from_anchor[l] + own(&links[l]));
+    }
     let mut out = Vec::with_capacity(limits.len());
     for (k, j) in joints.iter().enumerate() {
         match j.motion {
@@ -392,6 +479,22 @@ impl Robot for SerialChain {
         for (i, j) in self.joints.iter().enumerate() {
             out[i + 1] = j.apply(&out[i], q);
         }
+        let first = self.joints.len() + 1;
+        for (k, (parent, offset)) in self.branches.iter().enumerate() {
+            out[first + k] = out[*parent] * offset;
+        }
+    }
+
+    fn joint_name(&self, dof: usize) -> Option<&str> {
+        self.dof_joint
+            .get(dof)
+            .map(|&j| self.joint_names[j].as_str())
+    }
+
+    fn joint_turns(&self, dof: usize) -> bool {
+        self.dof_joint
+            .get(dof)
+            .is_some_and(|&j| self.joints[j].motion == Motion::Revolute)
     }
 
     fn tool_pose(&self, q: &[f64]) -> Iso3 {
@@ -417,9 +520,22 @@ impl Robot for SerialChain {
             .sum()
     }
 
-    /// Links with shapes separated by more than `self_collision_skip` moving joints.
+    /// Links with shapes separated by more than `self_collision_skip` moving joints, less
+    /// those that touched in every sampled configuration.
     fn self_collision_pairs(&self) -> &[(usize, usize)] {
         &self.pairs
+    }
+
+    /// The joints off the planned chain, in link order.
+    fn held_joints(&self) -> &[(String, f64)] {
+        &self.held
+    }
+
+    /// The link pairs beyond `self_collision_skip` that touched in every sampled
+    /// configuration (links whose covers overlap at their joint): a pair that always touches
+    /// says nothing about a plan.
+    fn self_collision_exclusions(&self) -> &[(usize, usize)] {
+        &self.always_touching
     }
 
     fn ik(&self) -> Option<&dyn InverseKinematics> {

@@ -6,19 +6,21 @@
 //! - `continuous` joints get the limits [−π, π]: the planner works on bounded intervals, and
 //!   one turn covers every orientation (a motion across ±π takes the long way).
 //! - Collision geometry: box, cylinder, sphere, urdf-rs's capsule extension, and STL and OBJ
-//!   meshes. `package://PKG/rest` and relative mesh names resolve against `base_dir`, which
-//!   plays the package's root. Other mesh formats (DAE) are refused with an error that names
-//!   the link and the file.
-//! - Links off the root→tip path (side branches) are ignored.
+//!   meshes, found as `packages` says. Other mesh formats (COLLADA's DAE) are refused with an
+//!   error that names the link, the URDF line and the format.
+//! - Every link below the root is part of the robot. Links off the root→tip path (fingers, a
+//!   second arm, a head) hang from the chain at joints held at fixed values: the scenario's
+//!   `hold`, a mimic joint's rule, or else the joint's zero brought within its limits.
 
-use std::collections::{HashMap, HashSet};
-use std::path::{Path, PathBuf};
+use std::collections::{BTreeMap, HashMap, HashSet};
+use std::path::Path;
 
 use mopl_core::robot::{JointLimit, Link};
-use mopl_core::{Iso3, Shape, Vec3};
+use mopl_core::{Iso3, Vec3};
 
 use crate::RobotError;
-use crate::mesh::{self, MeshParams};
+use crate::mesh::MeshParams;
+use crate::packages::Packages;
 use crate::serial::{Motion, iso};
 
 /// One joint of the chain as the URDF gives it.
@@ -36,12 +38,34 @@ pub(crate) struct ChainJoint {
 }
 
 /// The chain from the root link to the tip: `links[0]` is the root, `links[i + 1]` the child
-/// of `joints[i]`.
+/// of `joints[i]`; the links off the chain follow, each after its parent.
 pub(crate) struct UrdfChain {
     /// The robot's name in the file.
     pub(crate) name: String,
     pub(crate) links: Vec<Link>,
     pub(crate) joints: Vec<ChainJoint>,
+    /// One per link after the chain's (`links[joints.len() + 1 + k]` for `branches[k]`).
+    pub(crate) branches: Vec<BranchLink>,
+    /// The moving joints off the chain and the values they are held at, in link order.
+    pub(crate) held: Vec<(String, f64)>,
+}
+
+/// A link off the chain: rigidly attached to an earlier link.
+pub(crate) struct BranchLink {
+    /// Index of the parent link in [`UrdfChain::links`] (always lower than this link's).
+    pub(crate) parent: usize,
+    /// Parent link frame → this link's frame, with its joint at the held value.
+    pub(crate) offset: Iso3,
+}
+
+/// Where a chain's meshes are found, and what it holds off the chain.
+pub(crate) struct Sources<'a> {
+    /// The URDF's folder (`None`: the URDF came as text and names are taken as written).
+    pub(crate) urdf_dir: Option<&'a Path>,
+    pub(crate) packages: &'a Packages,
+    pub(crate) meshes: &'a MeshParams,
+    /// Values of joints off the chain, by name.
+    pub(crate) hold: &'a BTreeMap<String, f64>,
 }
 
 /// The text of the URDF at `path`, refused past the size a URDF may have.
@@ -57,14 +81,13 @@ pub(crate) fn read_file(path: &Path) -> Result<String, RobotError> {
     })
 }
 
-/// The chain of `text` from `root` to `tip` (found when the URDF leaves no doubt); meshes are
-/// looked up under `base_dir`.
+/// The chain of `text` from `root` to `tip` (found when the URDF leaves no doubt) and every
+/// other link below the root.
 pub(crate) fn chain(
     text: &str,
-    base_dir: Option<&Path>,
     want_root: Option<&str>,
     want_tip: Option<&str>,
-    meshes: &MeshParams,
+    sources: &Sources,
 ) -> Result<UrdfChain, RobotError> {
     let urdf = parse(text)?;
     let tree = Tree::new(&urdf)?;
@@ -81,15 +104,50 @@ pub(crate) fn chain(
             tip: tree.name(tip).into(),
         });
     }
-    let chain_links =
-        std::iter::once(root).chain(path.iter().map(|&j| tree.link(&urdf.joints[j].child.link)));
+    let chain_links: Vec<usize> = std::iter::once(root)
+        .chain(path.iter().map(|&j| tree.link(&urdf.joints[j].child.link)))
+        .collect();
+    let off = tree.off_chain(&chain_links);
+    let branch_joints: Vec<usize> = off.iter().map(|&(_, j)| j).collect();
+    let values = hold::held_values(&urdf, &path, &branch_joints, sources.hold)?;
+    let mut index: HashMap<usize, usize> = chain_links
+        .iter()
+        .enumerate()
+        .map(|(i, &l)| (l, i))
+        .collect();
+    let mut branches = Vec::with_capacity(off.len());
+    let mut held = Vec::new();
+    for (k, &(l, j)) in off.iter().enumerate() {
+        let uj = &urdf.joints[j];
+        let cj = joint(uj)?;
+        let value = values.get(uj.name.as_str()).copied();
+        let offset = match (cj.motion, value) {
+            (Motion::Revolute, Some(v)) => {
+                cj.origin * nalgebra::UnitQuaternion::from_scaled_axis(cj.axis * v)
+            }
+            (Motion::Prismatic, Some(v)) => cj.origin * nalgebra::Translation3::from(cj.axis * v),
+            _ => cj.origin,
+        };
+        if let (true, Some(v)) = (cj.motion != Motion::Fixed, value) {
+            held.push((uj.name.clone(), v));
+        }
+        index.insert(l, chain_links.len() + k);
+        branches.push(BranchLink {
+            parent: index[&tree.link(&uj.parent.link)],
+            offset,
+        });
+    }
     let links = chain_links
-        .map(|l| link(&urdf.links[l], base_dir, meshes))
+        .iter()
+        .chain(off.iter().map(|(l, _)| l))
+        .map(|&l| geometry::link(text, &urdf.links[l], sources))
         .collect::<Result<_, _>>()?;
     Ok(UrdfChain {
         name: urdf.name.clone(),
         links,
         joints,
+        branches,
+        held,
     })
 }
 
@@ -288,6 +346,34 @@ impl<'u> Tree<'u> {
         }
     }
 
+    /// The links below the chain's links that are not on it, each with its parent joint: depth
+    /// first from each chain link in chain order, children in the URDF's order, so a link
+    /// always comes after its parent. Iterative: a hostile file's deep tree must not exhaust
+    /// the stack.
+    fn off_chain(&self, chain: &[usize]) -> Vec<(usize, usize)> {
+        let on: HashSet<usize> = chain.iter().copied().collect();
+        let mut seen = on.clone();
+        let mut out = Vec::new();
+        for &c in chain {
+            let mut stack: Vec<usize> = self.children[c]
+                .iter()
+                .rev()
+                .copied()
+                .filter(|l| !on.contains(l))
+                .collect();
+            while let Some(l) = stack.pop() {
+                if !seen.insert(l) {
+                    continue;
+                }
+                if let Some(j) = self.parent_joint[l] {
+                    out.push((l, j));
+                }
+                stack.extend(self.children[l].iter().rev().copied());
+            }
+        }
+        out
+    }
+
     /// The joints from `root` down to `tip`, walked up from the tip: a link seen twice means
     /// a loop that never reaches the root.
     fn path(&self, root: usize, tip: usize) -> Result<Vec<usize>, RobotError> {
@@ -362,25 +448,6 @@ fn joint(j: &urdf_rs::Joint) -> Result<ChainJoint, RobotError> {
     })
 }
 
-/// One URDF link with its collision shapes.
-fn link(
-    ul: &urdf_rs::Link,
-    base_dir: Option<&Path>,
-    meshes: &MeshParams,
-) -> Result<Link, RobotError> {
-    let mut shapes = Vec::with_capacity(ul.collision.len());
-    for c in &ul.collision {
-        let at = urdf_iso(&c.origin);
-        for shape in shapes_of(&ul.name, &c.geometry, base_dir, meshes)? {
-            shapes.push((at, shape));
-        }
-    }
-    Ok(Link {
-        name: ul.name.clone(),
-        shapes,
-    })
-}
-
 fn urdf_iso(p: &urdf_rs::Pose) -> Iso3 {
     iso(&(p.xyz.0, p.rpy.0))
 }
@@ -434,21 +501,6 @@ fn check_joint_types(text: &str) -> Result<(), RobotError> {
     Ok(())
 }
 
-/// Where a mesh file named in a URDF lies: `package://PKG/rest` and relative names are taken
-/// relative to `base_dir` (which plays the package's root).
-fn resolve_mesh(file: &str, base_dir: Option<&Path>) -> PathBuf {
-    let rel = if let Some(rest) = file.strip_prefix("package://") {
-        rest.split_once('/').map_or(rest, |(_, r)| r)
-    } else {
-        file.strip_prefix("file://").unwrap_or(file)
-    };
-    let p = Path::new(rel);
-    match base_dir {
-        Some(d) if p.is_relative() => d.join(p),
-        _ => p.to_path_buf(),
-    }
-}
-
 fn positive(field: String, v: f64) -> Result<f64, RobotError> {
     if v.is_finite() && v > 0.0 {
         Ok(v)
@@ -457,49 +509,7 @@ fn positive(field: String, v: f64) -> Result<f64, RobotError> {
     }
 }
 
-/// The collision shapes of one URDF geometry: one, or a mesh's convex pieces.
-fn shapes_of(
-    link: &str,
-    g: &urdf_rs::Geometry,
-    base_dir: Option<&Path>,
-    meshes: &MeshParams,
-) -> Result<Vec<Shape>, RobotError> {
-    let f = |what: &str| format!("link `{link}`: {what}");
-    Ok(vec![match g {
-        urdf_rs::Geometry::Box { size } => Shape::Cuboid {
-            half_extents: [
-                0.5 * positive(f("box size x"), size.0[0])?,
-                0.5 * positive(f("box size y"), size.0[1])?,
-                0.5 * positive(f("box size z"), size.0[2])?,
-            ],
-        },
-        urdf_rs::Geometry::Cylinder { radius, length } => Shape::Cylinder {
-            radius: positive(f("cylinder radius"), *radius)?,
-            half_height: 0.5 * positive(f("cylinder length"), *length)?,
-        },
-        urdf_rs::Geometry::Capsule { radius, length } => Shape::Capsule {
-            radius: positive(f("capsule radius"), *radius)?,
-            half_height: 0.5 * positive(f("capsule length"), *length)?,
-        },
-        urdf_rs::Geometry::Sphere { radius } => Shape::Sphere {
-            radius: positive(f("sphere radius"), *radius)?,
-        },
-        urdf_rs::Geometry::Mesh { filename, scale } => {
-            let scale = scale.as_ref().map_or([1.0; 3], |s| s.0);
-            let m = mesh::load(&resolve_mesh(filename, base_dir), scale).map_err(|reason| {
-                RobotError::Mesh {
-                    link: link.into(),
-                    file: filename.clone(),
-                    reason,
-                }
-            })?;
-            return Ok(mesh::convex_pieces(&m, meshes)
-                .into_iter()
-                .map(|points| Shape::Convex { points })
-                .collect());
-        }
-    }])
-}
-
+mod geometry;
+mod hold;
 #[cfg(test)]
 mod tests;

@@ -1,7 +1,7 @@
 //! The factories of the plugins that ship with mopl, registered by
 //! [`Registry::with_defaults`](crate::Registry::with_defaults).
 
-use std::collections::HashMap;
+use std::collections::{BTreeMap, HashMap};
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 
@@ -15,8 +15,10 @@ use mopl_primitives::{
     Pickup, PickupParams, Push, PushParams, TransferRigid, TransferRigidParams, Transit,
     TransitParams,
 };
-use mopl_robots::serial::{KUKA_LWR4_URDF, MEKA_TORSO_ARM_URDF};
-use mopl_robots::{PlanarBase, PlanarBaseParams, RobotError, SerialChain, SerialChainParams};
+use mopl_robots::serial::{KUKA_LWR4_URDF, MEKA_TORSO_ARM_URDF, PANDA_URDF};
+use mopl_robots::{
+    Packages, PlanarBase, PlanarBaseParams, RobotError, SerialChain, SerialChainParams,
+};
 use serde::Deserialize;
 
 use crate::error::{PluginError, RegistryError};
@@ -41,13 +43,33 @@ pub(crate) fn register(r: &mut Registry) -> Result<(), RegistryError> {
     })?;
     r.register_robot("serial_chain", |params, ctx| {
         let p: SerialChainSpec = params.parse()?;
+        let mut packages = Packages::new();
+        for (name, folder) in &p.packages {
+            packages = packages.with(name.clone(), ctx.resolve(folder.as_ref()));
+        }
+        let packages = packages.with_ros_package_path();
         let robot = match builtin_urdf(&p.urdf) {
             Some(text) => SerialChain::from_urdf_str(text, None, p.chain),
-            None => SerialChain::from_urdf_file(&ctx.resolve(p.urdf.as_ref()), p.chain),
+            None => {
+                SerialChain::from_urdf_file_with(&ctx.resolve(p.urdf.as_ref()), &packages, p.chain)
+            }
         };
-        Ok(Arc::new(robot.map_err(|e| PluginError::Invalid {
-            field: Some("urdf".into()),
-            message: e.to_string(),
+        Ok(Arc::new(robot.map_err(|e| {
+            // A held joint's mistake is the `hold` entry's, a mesh in no mapped package the
+            // map's; anything else the URDF's.
+            let inner = match &e {
+                RobotError::InFile { source, .. } => &**source,
+                other => other,
+            };
+            let field = match inner {
+                RobotError::BadHold { .. } => "chain.hold",
+                RobotError::MeshNotFound { .. } if !p.packages.is_empty() => "packages",
+                _ => "urdf",
+            };
+            PluginError::Invalid {
+                field: Some(field.into()),
+                message: e.to_string(),
+            }
         })?))
     })?;
     r.register_primitive("transit", |params, ctx| {
@@ -127,9 +149,13 @@ pub(crate) fn register(r: &mut Registry) -> Result<(), RegistryError> {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct SerialChainSpec {
-    /// A built-in model's name (`kuka_lwr4`, `meka_torso_arm`) or a URDF file, relative to the
-    /// scenario file.
+    /// A built-in model's name (`kuka_lwr4`, `meka_torso_arm`, `panda`) or a URDF file,
+    /// relative to the scenario file.
     urdf: String,
+    /// Folders of the packages the URDF's `package://NAME/…` meshes name, by package name,
+    /// relative to the scenario file; tried before `ROS_PACKAGE_PATH` and the URDF's folder.
+    #[serde(default)]
+    packages: BTreeMap<String, String>,
     /// Root, tip, tool frame, base pose, self-collision rule, IK settings.
     #[serde(default)]
     chain: SerialChainParams,
@@ -140,6 +166,7 @@ fn builtin_urdf(name: &str) -> Option<&'static str> {
     match name {
         "kuka_lwr4" => Some(KUKA_LWR4_URDF),
         "meka_torso_arm" => Some(MEKA_TORSO_ARM_URDF),
+        "panda" => Some(PANDA_URDF),
         _ => None,
     }
 }

@@ -3,11 +3,12 @@
 //! queries and of free answers. The tests between two bodies are in `body`.
 
 mod body;
+mod hits;
 #[cfg(test)]
 mod tests;
 
 use std::ops::ControlFlow;
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicU32, AtomicU64, Ordering};
 
 use parry3d_f64::math::Vec3 as PVec3;
 use parry3d_f64::query;
@@ -76,6 +77,9 @@ pub struct CollisionWorld {
     self_pairs: Vec<(usize, usize)>,
     queries: AtomicU64,
     free: AtomicU64,
+    /// How often each pair of bodies was the collision a counted query found, by
+    /// [`CollisionWorld::slot`] (row the lower): what a run that found no plan ran into.
+    hits: Vec<AtomicU32>,
 }
 
 impl std::fmt::Debug for CollisionWorld {
@@ -135,7 +139,9 @@ impl CollisionWorld {
             self_pairs: robot.self_collision_pairs().to_vec(),
             queries: AtomicU64::new(0),
             free: AtomicU64::new(0),
-        })
+            hits: Vec::new(),
+        }
+        .with_hit_counters())
     }
 
     /// The name of a body, for messages.
@@ -168,12 +174,7 @@ impl CollisionWorld {
         objects: &[ObjectPose],
         scope: CheckScope,
     ) -> Option<(BodyId, BodyId)> {
-        self.queries.fetch_add(1, Ordering::Relaxed);
-        let hit = self.collision_uncounted(link_poses, objects, scope);
-        if hit.is_none() {
-            self.free.fetch_add(1, Ordering::Relaxed);
-        }
-        hit
+        self.counted(self.collision_uncounted(link_poses, objects, scope))
     }
 
     /// The first obstacle that object `i` at `pose` touches, if any; robot and other objects
@@ -213,7 +214,34 @@ impl CollisionWorld {
         objects: &[ObjectPose],
         allowed: &[(BodyId, BodyId)],
     ) -> Option<(BodyId, BodyId)> {
+        self.counted(self.links_hit(which, link_poses, objects, allowed))
+    }
+
+    /// `hit`, counted: one query, one free answer when it is `None`, and the pair it names.
+    fn counted(&self, hit: Option<(BodyId, BodyId)>) -> Option<(BodyId, BodyId)> {
         self.queries.fetch_add(1, Ordering::Relaxed);
+        if hit.is_none() {
+            self.free.fetch_add(1, Ordering::Relaxed);
+        }
+        self.count_hit(hit);
+        hit
+    }
+
+    /// The first obstacle a link touches at `link_poses`, if any; objects and the robot's own
+    /// links are not considered. Not counted as a query: it serves checks of the problem (a
+    /// robot goal inside an obstacle), not search.
+    pub fn robot_obstacle_collision(&self, link_poses: &[Iso3]) -> Option<(BodyId, BodyId)> {
+        let all: Vec<usize> = (0..self.links.len()).collect();
+        self.links_hit(&all, link_poses, &[], &[])
+    }
+
+    fn links_hit(
+        &self,
+        which: &[usize],
+        link_poses: &[Iso3],
+        objects: &[ObjectPose],
+        allowed: &[(BodyId, BodyId)],
+    ) -> Option<(BodyId, BodyId)> {
         let scope = CheckScope {
             moving_objects: None,
             allowed,
@@ -258,10 +286,22 @@ impl CollisionWorld {
                 }
             }
         }
-        if hit.is_none() {
-            self.free.fetch_add(1, Ordering::Relaxed);
-        }
         hit
+    }
+
+    /// Do links `a` and `b` touch at `link_poses`, whether or not the robot checks them against
+    /// each other? Not counted as a query: it serves the study of a robot's self-collision
+    /// pairs, not search.
+    pub fn links_touch(&self, a: usize, b: usize, link_poses: &[Iso3]) -> bool {
+        let place = |l: usize| Placed {
+            id: BodyId::Link(l),
+            body: &self.links[l],
+            pose: link_poses[l],
+            centre: link_poses[l] * self.links[l].centre,
+        };
+        let (pa, pb) = (place(a), place(b));
+        let r = pa.body.radius + pb.body.radius;
+        (pa.centre - pb.centre).norm_squared() <= r * r && bodies_hit(&pa, &pb)
     }
 
     /// `first_collision(..).is_none()`.

@@ -3,7 +3,7 @@
 
 use super::*;
 use crate::serial::{SerialChain, SerialChainParams};
-use mopl_core::{CollisionWorld, Robot};
+use mopl_core::{CollisionWorld, Robot, Shape};
 
 fn err(text: &str, p: SerialChainParams) -> RobotError {
     SerialChain::from_urdf_str(text, None, p).unwrap_err()
@@ -88,7 +88,7 @@ fn loading_errors() {
 }
 
 #[test]
-fn mesh_errors_name_link_and_file() {
+fn mesh_errors_name_link_line_and_file() {
     let with_mesh = |file: &str| {
         format!(
             r#"<robot name="m"><link name="a"/><link name="b"><collision>
@@ -97,26 +97,30 @@ fn mesh_errors_name_link_and_file() {
             <limit lower="-1" upper="1" velocity="1"/></joint></robot>"#
         )
     };
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let e = SerialChain::from_urdf_str(
-        &with_mesh("package://p/hand.dae"),
-        Some(dir),
-        SerialChainParams::default(),
-    )
-    .unwrap_err();
+    let dir = std::env::temp_dir().join(format!("mopl-urdf-dae-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("meshes")).unwrap();
+    std::fs::write(dir.join("meshes/hand.dae"), "<COLLADA/>").unwrap();
+    let load = |file: &str| {
+        SerialChain::from_urdf_str(&with_mesh(file), Some(&dir), SerialChainParams::default())
+            .unwrap_err()
+    };
+    let dae = load("package://p/meshes/hand.dae");
+    let none = load("meshes/none.stl");
+    std::fs::remove_dir_all(&dir).unwrap();
     assert!(
-        matches!(&e, RobotError::Mesh { link, file, reason } if link == "b" && file == "package://p/hand.dae" && reason.contains("format")),
-        "{e}"
+        matches!(&dae, RobotError::Mesh { link, file, line: Some(2), reason }
+            if link == "b" && file == "package://p/meshes/hand.dae" && reason.contains("`.dae`")),
+        "{dae}"
     );
-    let e = SerialChain::from_urdf_str(
-        &with_mesh("meshes/none.stl"),
-        Some(dir),
-        SerialChainParams::default(),
-    )
-    .unwrap_err();
     assert!(
-        matches!(&e, RobotError::Mesh { reason, .. } if reason.contains("none.stl")),
-        "{e}"
+        matches!(&none, RobotError::MeshNotFound { link, line: Some(2), searched, .. }
+            if link == "b" && searched.len() == 1 && searched[0].ends_with("none.stl")),
+        "{none}"
+    );
+    assert!(
+        none.to_string()
+            .starts_with("line 2: link `b`: collision mesh"),
+        "{none}"
     );
 }
 
@@ -198,3 +202,54 @@ fn obj_mesh_becomes_one_hull_or_convex_pieces() {
     assert!(CollisionWorld::new(&split, &[], &[]).is_ok());
     assert!(bad.unwrap_err().to_string().contains("decompose_above"));
 }
+
+#[test]
+fn package_meshes_load_unchanged_from_pybullet_and_ros_layouts() {
+    let root = std::env::temp_dir().join(format!("mopl-urdf-pkg-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    let obj = crate::mesh::tests::l_shape_obj();
+    // pybullet's models: `package://meshes/…` beside the URDF.
+    std::fs::create_dir_all(root.join("panda/meshes/collision")).unwrap();
+    std::fs::write(root.join("panda/meshes/collision/link0.obj"), &obj).unwrap();
+    // A ROS package elsewhere, named by the package map.
+    std::fs::create_dir_all(root.join("share/franka_description/meshes")).unwrap();
+    std::fs::write(root.join("share/franka_description/meshes/link0.obj"), &obj).unwrap();
+    let urdf = |file: &str| {
+        format!(
+            r#"<robot name="m"><link name="a"/><link name="b"><collision>
+            <geometry><mesh filename="{file}" scale="0.1 0.1 0.1"/></geometry></collision></link>
+            <joint name="j" type="revolute"><parent link="a"/><child link="b"/>
+            <limit lower="-1" upper="1" velocity="1"/></joint></robot>"#
+        )
+    };
+    std::fs::write(
+        root.join("panda/pybullet.urdf"),
+        urdf("package://meshes/collision/link0.obj"),
+    )
+    .unwrap();
+    std::fs::write(
+        root.join("panda/ros.urdf"),
+        urdf("package://franka_description/meshes/link0.obj"),
+    )
+    .unwrap();
+    let p = SerialChainParams::default;
+    let pybullet = SerialChain::from_urdf_file(&root.join("panda/pybullet.urdf"), p());
+    let mapped = SerialChain::from_urdf_file_with(
+        &root.join("panda/ros.urdf"),
+        &crate::Packages::new().with("franka_description", root.join("share/franka_description")),
+        p(),
+    );
+    let unmapped = SerialChain::from_urdf_file(&root.join("panda/ros.urdf"), p());
+    std::fs::remove_dir_all(&root).unwrap();
+    assert_eq!(pybullet.unwrap().links()[1].shapes.len(), 1);
+    assert_eq!(mapped.unwrap().links()[1].shapes.len(), 1);
+    // Unmapped, the message names the file, the line, the name and every place tried.
+    let e = unmapped.unwrap_err().to_string();
+    assert!(e.contains("ros.urdf: line 2: link `b`: collision mesh `package://franka_description/meshes/link0.obj` not found; looked for "), "{e}");
+    assert!(
+        e.contains("packages: {\"franka_description\": \"FOLDER\"}"),
+        "{e}"
+    );
+}
+
+mod whole_robot;

@@ -116,8 +116,13 @@ impl Builder<'_> {
             } else {
                 Err(self.invalid(
                     path,
-                    format!("a value within joint {j}'s limits [{}, {}]", l.min, l.max),
-                    v,
+                    format!(
+                        "a value within the limits [{}, {}] of {}",
+                        l.min,
+                        l.max,
+                        joint_label(robot, j)
+                    ),
+                    format!("{v}{}", degrees_hint(robot, j, v)),
                 ))
             }
         };
@@ -265,5 +270,26 @@ impl Builder<'_> {
         }
         seen.insert(name, path.to_string());
         Ok(())
+    }
+}
+
+/// Degree of freedom `j` as messages name it: the joint's own name where the robot has one.
+pub(crate) fn joint_label(robot: &dyn Robot, j: usize) -> String {
+    match robot.joint_name(j) {
+        Some(name) => format!("joint `{name}` ({j})"),
+        None => format!("joint {j}"),
+    }
+}
+
+/// A hint for a turning joint's value that is outside every joint's range in radians but
+/// inside its own in degrees: the commonest unit slip.
+pub(crate) fn degrees_hint(robot: &dyn Robot, j: usize, v: f64) -> String {
+    let rad = v.to_radians();
+    let outside_all = !robot.limits().iter().any(|l| l.contains(v, 1e-9));
+    let fits = robot.limits().get(j).is_some_and(|l| l.contains(rad, 1e-9));
+    if robot.joint_turns(j) && v.is_finite() && outside_all && fits {
+        format!(" (the value looks like degrees: {v}° is {rad:.4} rad)")
+    } else {
+        String::new()
     }
 }

@@ -1,7 +1,7 @@
 //! Mistakes in the scenario's own fields: syntax, unknown and missing fields, wrong types,
 //! shapes and vectors, positions counted from one.
 
-use mopl_scenarios::{ScenarioError, load};
+use mopl_scenarios::{ScenarioError, bundled, load};
 
 use super::*;
 
@@ -178,10 +178,34 @@ fn start_outside_the_joint_limits() {
     assert_starts(
         &error(&text),
         &format!(
-            "{}: start[0]: expected a value within joint 0's limits [-2.5, 2.5], found 3",
+            "{}: start[0]: expected a value within the limits [-2.5, 2.5] of joint `x` (0), found 3",
             pos(&text, "3.0")
         ),
     );
+}
+
+#[test]
+fn arm_joints_are_named_and_degrees_recognised() {
+    let base = bundled::get("kuka_table").unwrap();
+    let from = "start: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]";
+    assert!(base.contains(from));
+    let text = base.replace(from, "start: [0.0, -45.0, 0.0, 0.0, 0.0, 0.0, 0.0]");
+    let e = error(&text).to_string();
+    assert!(
+        e.starts_with(&format!(
+            "{}: start[1]: expected a value within the limits",
+            pos(&text, "-45.0")
+        )),
+        "{e}"
+    );
+    assert!(e.contains("of joint `a2` (1), found -45"), "{e}");
+    assert!(
+        e.ends_with("(the value looks like degrees: -45° is -0.7854 rad)"),
+        "{e}"
+    );
+    // A value out of range in radians and in degrees too gets no hint.
+    let text = base.replace(from, "start: [0.0, -4500.0, 0.0, 0.0, 0.0, 0.0, 0.0]");
+    assert!(!error(&text).to_string().contains("degrees"));
 }
 
 #[test]
