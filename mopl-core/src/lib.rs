@@ -10,6 +10,7 @@ pub mod collision;
 pub mod conformance;
 pub mod contact;
 pub mod cost;
+pub mod diagnose;
 pub mod error;
 pub mod goal;
 pub mod grasp;
@@ -33,6 +34,7 @@ pub use collision::{BodyId, CollisionWorld};
 pub use contact::{
     Contact, ContactKind, ContactKindId, ContactKinds, Motion, ObjectRules, Side, Touch, When,
 };
+pub use diagnose::{Finding, Severity, Subject};
 pub use error::{CoreError, ParamError, TaskError};
 pub use goal::{CoordGoal, Goal, ObjectGoal};
 pub use grasp::{Grasp, GraspFamily, GraspOffset};
@@ -45,7 +47,7 @@ pub use robot::{IkGoal, InverseKinematics, JointLimit, Link, Orientation, Robot}
 pub use sampler::{Sampler, TreeRoot, TreeSampler};
 pub use shape::{Shape, ShapeError};
 pub use space::{Config, ObjectPose, Sample, Space};
-pub use stats::{Outcome, OutcomeKind, PlanStats, Stopwatch};
+pub use stats::{Outcome, OutcomeKind, PlanStats, PrimitiveTally, SearchReport, Stopwatch};
 pub use termination::Termination;
 pub use trajectory::{Segment, Trajectory};
 pub use validate::{

@@ -54,6 +54,11 @@ pub struct PropagateCtx<'a> {
     pub ik_seconds: f64,
     /// Number of IK calls so far.
     pub ik_calls: u64,
+    /// Number of IK calls that found no solution.
+    pub ik_failures: u64,
+    /// What each of the problem's primitives did, for planners that report it (kept by
+    /// `mopl_planners::esp`); empty until then.
+    pub tallies: Vec<crate::stats::PrimitiveTally>,
 }
 
 impl<'a> PropagateCtx<'a> {
@@ -64,6 +69,8 @@ impl<'a> PropagateCtx<'a> {
             rng,
             ik_seconds: 0.0,
             ik_calls: 0,
+            ik_failures: 0,
+            tallies: Vec::new(),
         }
     }
 
@@ -87,6 +94,7 @@ impl<'a> PropagateCtx<'a> {
         let q = f(ik, self.rng);
         self.ik_seconds += t.elapsed().as_secs_f64();
         self.ik_calls += 1;
+        self.ik_failures += u64::from(q.is_none());
         q
     }
 }
@@ -119,6 +127,15 @@ pub trait Primitive: Send + Sync {
     /// A motion in empty space from `from` towards `towards`; partial when, for example, IK
     /// fails or a maximum length applies.
     fn propagate(&self, from: &Config, towards: &Config, ctx: &mut PropagateCtx) -> Propagation;
+    /// Static findings about this primitive in `problem`, for `mopl check`: why it can never
+    /// act (a push with no object it can push), or which starts and goals it cannot reach (an
+    /// object out of the arm's reach for a grasp). Findings about the primitive itself take the
+    /// subject `Subject::Primitive(usize::MAX)`, which the caller replaces by its index. The
+    /// default finds nothing.
+    fn diagnose(&self, problem: &Problem, rng: &mut Rng) -> Vec<crate::diagnose::Finding> {
+        let _ = (problem, rng);
+        Vec::new()
+    }
     /// A robot configuration, found from `seed`, in which this primitive holds `object` at
     /// `pose` in free space, for samplers that place held objects in the free-space box. `None`
     /// (the default) when the primitive does not hold objects or no such configuration was found.

@@ -46,6 +46,134 @@ pub struct PlanStats {
     /// those fields'.
     #[serde(default)]
     pub extras: BTreeMap<String, f64>,
+    /// For planners whose time budget applies per phase (RMR*'s roadmap and query): the phase
+    /// a run that ran out of time was in.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub timed_out_in: Option<String>,
+    /// What a run that found no plan saw, from planners that say.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub search: Option<SearchReport>,
+}
+
+/// What a search that found no plan saw: how near it came to the goal, what each primitive
+/// did when asked, and what was in the way.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct SearchReport {
+    /// Per object with a goal, by name: the least distance of its centre from the goal any
+    /// vertex of the search reached (m).
+    pub nearest_goal: Vec<(String, f64)>,
+    /// The least joint-space distance from the robot's goal any vertex reached, where the goal
+    /// constrains the robot.
+    pub robot_goal_gap: Option<f64>,
+    /// What each of the problem's primitives did, in the problem's order.
+    pub primitives: Vec<PrimitiveTally>,
+    /// The pairs of bodies the search found colliding most often, by name, with their counts.
+    pub collisions: Vec<(String, String, u64)>,
+}
+
+impl SearchReport {
+    /// The report of a search over `problem` that reached the configurations `reached` and
+    /// whose primitives did `primitives`; the colliding pairs are the problem's world's.
+    pub fn of(
+        problem: &Problem,
+        reached: &[crate::Config],
+        primitives: Vec<PrimitiveTally>,
+    ) -> SearchReport {
+        let goal = &problem.goal;
+        let nearest_goal = (0..problem.objects.len())
+            .filter(|&i| !goal.objects[i].is_free())
+            .map(|i| {
+                let gap = reached
+                    .iter()
+                    .map(|c| {
+                        let p = c.objects[i];
+                        let g = goal.objects[i].project(&p);
+                        (p.position() - g.position()).norm()
+                    })
+                    .fold(f64::INFINITY, f64::min);
+                (problem.objects[i].name.clone(), gap)
+            })
+            .collect();
+        let robot_goal_gap = goal
+            .robot
+            .iter()
+            .any(|g| !matches!(g, crate::CoordGoal::Free))
+            .then(|| {
+                reached
+                    .iter()
+                    .map(|c| {
+                        c.robot
+                            .iter()
+                            .zip(&goal.robot)
+                            .map(|(v, g)| (v - g.project(*v)).powi(2))
+                            .sum::<f64>()
+                            .sqrt()
+                    })
+                    .fold(f64::INFINITY, f64::min)
+            });
+        SearchReport {
+            nearest_goal,
+            robot_goal_gap,
+            primitives,
+            collisions: problem.world.top_collisions(5),
+        }
+    }
+}
+
+/// What one primitive did when a search asked it: how often it was in its domain, tried, and
+/// what came of its motions.
+#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct PrimitiveTally {
+    /// The primitive's name.
+    pub name: String,
+    /// Times it was asked whether it could help.
+    pub asked: u64,
+    /// Times it said it could (`Primitive::is_useful`).
+    pub useful: u64,
+    /// Times it was applied.
+    pub tried: u64,
+    /// Applications during which inverse kinematics failed at least once.
+    pub ik_failed: u64,
+    /// Applications that made no motion at all.
+    pub no_motion: u64,
+    /// Motions blocked by a collision before their first step.
+    pub blocked: u64,
+    /// Motions used in part: a collision or a limit cut them short.
+    pub cut_short: u64,
+    /// Motions used whole.
+    pub whole: u64,
+}
+
+impl PrimitiveTally {
+    /// A zero tally for the primitive `name`.
+    pub fn new(name: impl Into<String>) -> PrimitiveTally {
+        PrimitiveTally {
+            name: name.into(),
+            ..PrimitiveTally::default()
+        }
+    }
+
+    /// Adds `other`'s counts to this tally's (of the same primitive).
+    pub fn add(&mut self, other: &PrimitiveTally) {
+        self.asked += other.asked;
+        self.useful += other.useful;
+        self.tried += other.tried;
+        self.ik_failed += other.ik_failed;
+        self.no_motion += other.no_motion;
+        self.blocked += other.blocked;
+        self.cut_short += other.cut_short;
+        self.whole += other.whole;
+    }
+
+    /// Adds the tallies `from` into `into`, primitive by primitive (`into` grows to match).
+    pub fn add_all(into: &mut Vec<PrimitiveTally>, from: &[PrimitiveTally]) {
+        for (k, t) in from.iter().enumerate() {
+            match into.get_mut(k) {
+                Some(mine) => mine.add(t),
+                None => into.push(t.clone()),
+            }
+        }
+    }
 }
 
 /// How a run ended.

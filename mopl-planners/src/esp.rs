@@ -1,7 +1,7 @@
 //! The empty-space planner: chains propagate steps of randomly ordered useful primitives from one
 //! configuration towards another, ignoring obstacles; stops early when no primitive progresses.
 
-use mopl_core::{Config, Primitive, Problem, PropagateCtx, Segment};
+use mopl_core::{Config, Primitive, PrimitiveTally, Problem, PropagateCtx, Segment};
 use rand::seq::SliceRandom;
 
 /// What the ESP produced.
@@ -71,35 +71,55 @@ pub fn plan_checked(
     let tol = problem.tolerance;
     let mut cur = from.clone();
     let mut out = EspResult::default();
-    let mut useful: Vec<&dyn Primitive> = Vec::with_capacity(problem.primitives.len());
+    if ctx.tallies.len() != problem.primitives.len() {
+        ctx.tallies = problem
+            .primitives
+            .iter()
+            .map(|p| PrimitiveTally::new(p.name()))
+            .collect();
+    }
+    let mut useful: Vec<(usize, &dyn Primitive)> = Vec::with_capacity(problem.primitives.len());
     for _ in 0..max_chain {
         if at_target(&cur, target, robot_free, tol) {
             break;
         }
         useful.clear();
-        useful.extend(
-            problem
-                .primitives
-                .iter()
-                .map(|p| &**p)
-                .filter(|p| p.is_useful(&cur, target, problem))
-                .filter(|p| !(robot_free && p.kind() == mopl_core::PrimitiveKind::Transit)),
-        );
+        for (i, p) in problem.primitives.iter().enumerate() {
+            if robot_free && p.kind() == mopl_core::PrimitiveKind::Transit {
+                continue;
+            }
+            ctx.tallies[i].asked += 1;
+            if p.is_useful(&cur, target, problem) {
+                ctx.tallies[i].useful += 1;
+                useful.push((i, &**p));
+            }
+        }
         useful.shuffle(ctx.rng);
         let mut progressed = false;
-        for p in &useful {
+        for &(i, p) in &useful {
+            ctx.tallies[i].tried += 1;
+            let failures = ctx.ik_failures;
             let prop = p.propagate(&cur, target, ctx);
+            if ctx.ik_failures > failures {
+                ctx.tallies[i].ik_failed += 1;
+            }
             let Some(last) = prop.segments.last() else {
+                ctx.tallies[i].no_motion += 1;
                 continue;
             };
             let end = last.end().clone();
             match accept(&prop.segments) {
-                Accepted::Nothing => continue,
+                Accepted::Nothing => {
+                    ctx.tallies[i].blocked += 1;
+                    continue;
+                }
                 Accepted::Part => {
+                    ctx.tallies[i].cut_short += 1;
                     out.segments.extend(prop.segments);
                     return out;
                 }
                 Accepted::All => {
+                    ctx.tallies[i].whole += 1;
                     cur = end;
                     out.segments.extend(prop.segments);
                     progressed = true;

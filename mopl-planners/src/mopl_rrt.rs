@@ -7,8 +7,8 @@ use mopl_core::sampler::{TreeRoot, sample_for};
 use mopl_core::stats::{OutcomeKind, Stopwatch};
 use mopl_core::{
     Config, Contact, NearestIndex, Outcome, ParamError, PlanContext, PlanStats, Planner,
-    PlannerSpecs, PrimitiveKind, Problem, PropagateCtx, Rng, Sample, Sampler, Segment, TaskError,
-    Trajectory,
+    PlannerSpecs, PrimitiveKind, PrimitiveTally, Problem, PropagateCtx, Rng, Sample, Sampler,
+    SearchReport, Segment, TaskError, Trajectory,
 };
 use rand::SeedableRng;
 use serde::Deserialize;
@@ -128,6 +128,8 @@ struct Search<'a> {
     stats: PlanStats,
     times: Times,
     restarts: u64,
+    /// What the primitives did, over every extension.
+    tallies: Vec<PrimitiveTally>,
 }
 
 /// Which timer an extension is charged to.
@@ -246,6 +248,7 @@ impl<'a> Search<'a> {
                     &mut accept,
                 );
                 self.stats.ik_s += ctx.ik_seconds;
+                PrimitiveTally::add_all(&mut self.tallies, &ctx.tallies);
                 (
                     added_any.then_some(last),
                     added_any && complete && plan.reached,
@@ -282,6 +285,7 @@ impl<'a> Search<'a> {
                     },
                 );
                 self.stats.ik_s += ctx.ik_seconds;
+                PrimitiveTally::add_all(&mut self.tallies, &ctx.tallies);
                 // A backward motion that does not end at the vertex cannot join the tree.
                 if plan.reached && !plan.segments.is_empty() {
                     let e = self.ext.extend(tree, at, &plan.segments);
@@ -398,6 +402,7 @@ impl Planner for MoplRrt {
             stats: PlanStats::default(),
             times: Times::default(),
             restarts: 0,
+            tallies: Vec::new(),
         };
         let start = problem.start.clone();
         // The scenario's index, or the bucketed one: all answer alike, so only speed differs.
@@ -511,8 +516,10 @@ impl Planner for MoplRrt {
         let (queries, free) = problem.world.counts();
         stats.collision_checks = queries - queries0;
         stats.collision_checks_free = free - free0;
-        if let Some(t) = &trajectory {
-            stats.record_path(t, problem);
+        match &trajectory {
+            Some(t) => stats.record_path(t, problem),
+            // No plan: what the forward tree, the one that starts at the start, came to.
+            None => stats.search = Some(SearchReport::of(problem, &fwd.configs, s.tallies)),
         }
         stats.total_s = run.started().elapsed().as_secs_f64();
         Outcome {

@@ -3,8 +3,10 @@
 //! free turn about the object's axis; and the approach and lift distances shared by `Pickup`
 //! and `TransferRigid`.
 
-use mopl_core::robot::IkGoal;
-use mopl_core::{Grasp, GraspFamily, Iso3, ObjectPose, ParamError, Problem, Vec3};
+use mopl_core::robot::{IkGoal, Orientation};
+use mopl_core::{
+    Finding, Grasp, GraspFamily, Iso3, ObjectPose, ParamError, Problem, Rng, Subject, Vec3,
+};
 use nalgebra::{Translation3, UnitQuaternion};
 use serde::Deserialize;
 
@@ -115,4 +117,77 @@ pub fn grasp_of(tool: &Iso3, pose: &ObjectPose) -> Grasp {
 /// The tool pose that holds an object at `pose` with grasp `grasp`.
 pub fn tool_for(pose: &ObjectPose, grasp: &Grasp) -> Iso3 {
     grasp.tool_pose(pose)
+}
+
+/// Why no grasp of `params` reaches an object at `pose` by inverse kinematics from the
+/// problem's start, or `None` when one does (or the robot has no IK, which the planner's own
+/// checks report): the tool reaches the grasp point in no orientation, and how far the point
+/// is from the robot's base, or only in orientations the grasp does not allow.
+pub(crate) fn unreachable_grasp(
+    params: &GraspParams,
+    problem: &Problem,
+    pose: &ObjectPose,
+    rng: &mut Rng,
+) -> Option<String> {
+    let robot = &*problem.robot;
+    let ik = robot.ik()?;
+    let seed = &problem.start.robot;
+    let goal = params.goal(pose);
+    if ik.solve(&goal, seed, rng).is_some() {
+        return None;
+    }
+    let p = goal.position;
+    let point = IkGoal {
+        position: p,
+        orientation: Orientation::Free,
+    };
+    if ik.solve(&point, seed, rng).is_some() {
+        return Some(format!(
+            "the tool reaches the grasp point ({:.3}, {:.3}, {:.3}) only in orientations the \
+             grasp's `rpy` does not allow",
+            p.x, p.y, p.z
+        ));
+    }
+    let mut poses = vec![Iso3::identity(); robot.links().len()];
+    robot.link_poses(seed, &mut poses);
+    let base = poses
+        .first()
+        .map_or(Vec3::zeros(), |b| b.translation.vector);
+    Some(format!(
+        "the tool cannot reach the grasp point ({:.3}, {:.3}, {:.3}), {:.3} m from the robot's \
+         base, in any orientation",
+        p.x,
+        p.y,
+        p.z,
+        (p.coords - base).norm()
+    ))
+}
+
+/// Findings of a grasping primitive called `name`: each object `poses` gives (its index and
+/// the pose to grasp it at, `at_goal` telling start from goal) that no grasp reaches.
+pub(crate) fn grasp_findings(
+    name: &str,
+    params: &GraspParams,
+    problem: &Problem,
+    poses: impl Iterator<Item = (usize, ObjectPose)>,
+    at_goal: bool,
+    rng: &mut Rng,
+) -> Vec<Finding> {
+    poses
+        .filter_map(|(i, pose)| {
+            let why = unreachable_grasp(params, problem, &pose, rng)?;
+            let (subject, place) = if at_goal {
+                (Subject::ObjectGoal(i), "at its goal")
+            } else {
+                (Subject::ObjectStart(i), "at its start")
+            };
+            Some(Finding::warning(
+                subject,
+                format!(
+                    "`{name}` cannot grasp `{}` {place}: {why}",
+                    problem.objects[i].name
+                ),
+            ))
+        })
+        .collect()
 }

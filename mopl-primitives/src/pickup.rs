@@ -2,15 +2,15 @@
 //! support along the tool axis, close the grasp (its turn about the vertical free) and lift.
 
 use mopl_core::{
-    Config, Contact, ObjectPose, ParamError, Point3, Primitive, PrimitiveKind, Problem,
-    PropagateCtx, Propagation, Segment, Vec3,
+    Config, Contact, Finding, ObjectPose, ParamError, Point3, Primitive, PrimitiveKind, Problem,
+    PropagateCtx, Propagation, Rng, Segment, Vec3,
 };
 use nalgebra::Translation3;
 use serde::Deserialize;
 
 use crate::Transit;
 use crate::cartesian::{pose_goal, straight_segment};
-use crate::grasp::{GraspParams, HOLD, grasp_of, tool_for};
+use crate::grasp::{GraspParams, HOLD, grasp_findings, grasp_of, tool_for};
 
 /// Parameters of [`Pickup`].
 #[derive(Debug, Clone, Default, PartialEq, Deserialize)]
@@ -64,6 +64,14 @@ impl Primitive for Pickup {
                 .moved_objects(towards, problem.tolerance)
                 .next()
                 .is_some()
+    }
+
+    /// Each object with a goal that no grasp reaches at its start.
+    fn diagnose(&self, problem: &Problem, rng: &mut Rng) -> Vec<Finding> {
+        let starts = (0..problem.objects.len())
+            .filter(|&i| !problem.goal.objects[i].is_free())
+            .map(|i| (i, problem.start.objects[i]));
+        grasp_findings(&self.name, &self.p.grasp, problem, starts, false, rng)
     }
 
     /// Picks up the object nearest to the tool among those that must move. When `towards`

@@ -224,6 +224,27 @@ impl Primitive for Push {
         })
     }
 
+    /// A push that can move none of the objects: none rests on a support to slide along. (An
+    /// object whose goal is elsewhere may still be pushed out of the way, so goals are not
+    /// asked.)
+    fn diagnose(&self, problem: &Problem, _rng: &mut mopl_core::Rng) -> Vec<mopl_core::Finding> {
+        let some = problem
+            .start
+            .objects
+            .iter()
+            .any(|o| problem.support_of(o).is_some());
+        if some || problem.objects.is_empty() {
+            return Vec::new();
+        }
+        vec![mopl_core::Finding::warning(
+            mopl_core::Subject::Primitive(usize::MAX),
+            format!(
+                "`{}` can push none of the objects: none rests on a support at its start",
+                self.name
+            ),
+        )]
+    }
+
     /// Useful when every object rests on a support and some object must slide to another point
     /// of its support.
     fn is_useful(&self, from: &Config, towards: &Config, problem: &Problem) -> bool {

@@ -4,13 +4,13 @@
 
 use mopl_core::robot::{IkGoal, Orientation};
 use mopl_core::{
-    Config, Contact, Grasp, ObjectPose, ParamError, Point3, Primitive, PrimitiveKind, Problem,
-    PropagateCtx, Propagation, Segment, Vec3,
+    Config, Contact, CoordGoal, Finding, Grasp, ObjectPose, ParamError, Point3, Primitive,
+    PrimitiveKind, Problem, PropagateCtx, Propagation, Rng, Segment, Vec3,
 };
 use serde::Deserialize;
 
 use crate::cartesian::{self, follow, max_joint_delta, straight_segment};
-use crate::grasp::{GraspParams, HOLD, grasp_of, held_object, tool_for};
+use crate::grasp::{GraspParams, HOLD, grasp_findings, grasp_of, held_object, tool_for};
 
 /// Parameters of [`TransferRigid`].
 #[derive(Debug, Clone, Default, PartialEq, Deserialize)]
@@ -85,6 +85,18 @@ impl Primitive for TransferRigid {
 
     fn contact_kinds(&self) -> Vec<&str> {
         vec![HOLD]
+    }
+
+    /// Each object whose goal fixes its position and that no grasp reaches there.
+    fn diagnose(&self, problem: &Problem, rng: &mut Rng) -> Vec<Finding> {
+        let goals = (0..problem.objects.len()).filter_map(|i| {
+            let g = &problem.goal.objects[i];
+            let fixed = g.coords[..3]
+                .iter()
+                .all(|c| matches!(c, CoordGoal::Fixed(_)));
+            fixed.then(|| (i, g.project(&problem.start.objects[i])))
+        });
+        grasp_findings(&self.name, &self.p.grasp, problem, goals, true, rng)
     }
 
     /// Useful when an object is held and must move.

@@ -39,6 +39,7 @@ pub mod spec;
 pub mod cli;
 
 mod build;
+mod check;
 #[cfg(feature = "defaults")]
 mod defaults;
 mod load;
@@ -46,6 +47,7 @@ mod locate;
 mod suggest;
 
 pub use build::Built;
+pub use check::{Located, describe_robot};
 pub use error::{Location, PluginError, RegistryError, ScenarioError};
 pub use load::{Scenario, load, load_path, load_str};
 pub use registry::{

@@ -33,6 +33,10 @@ pub struct PlanFile {
     /// validate` recomputes it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cost: Option<f64>,
+    /// The robot's joints by name, in the order of each waypoint's `robot` values (a URDF's
+    /// joint names); absent when the robot names none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub joints: Vec<String>,
     /// The plan's segments.
     pub segments: Vec<PlanSegment>,
 }
@@ -139,6 +143,15 @@ pub struct UnknownContact {
     pub known: Vec<String>,
 }
 
+/// The names of `robot`'s joints in joint-vector order, as plan files give them; empty when
+/// it leaves one unnamed.
+pub fn joint_names(robot: &dyn mopl_core::Robot) -> Vec<String> {
+    (0..robot.dof())
+        .map(|j| robot.joint_name(j).map(str::to_owned))
+        .collect::<Option<Vec<String>>>()
+        .unwrap_or_default()
+}
+
 impl PlanFile {
     /// A plan file for a run; `kinds` names the trajectory's contacts.
     pub fn new(
@@ -154,6 +167,7 @@ impl PlanFile {
             planner: planner.to_owned(),
             seed,
             cost: None,
+            joints: Vec::new(),
             segments: trajectory
                 .segments
                 .iter()
@@ -170,6 +184,14 @@ impl PlanFile {
     /// The same file, claiming `cost` for its plan.
     pub fn with_cost(self, cost: Option<f64>) -> PlanFile {
         PlanFile { cost, ..self }
+    }
+
+    /// The same file, naming `robot`'s joints ([`joint_names`]).
+    pub fn with_joints(self, robot: &dyn mopl_core::Robot) -> PlanFile {
+        PlanFile {
+            joints: joint_names(robot),
+            ..self
+        }
     }
 
     /// The trajectory, its contact kinds resolved in `kinds` (a problem's).
@@ -313,6 +335,7 @@ mod v1 {
                 planner: self.planner,
                 seed: self.seed,
                 cost: self.cost,
+                joints: Vec::new(),
                 segments: self
                     .trajectory
                     .segments

@@ -213,6 +213,20 @@ fn generated_scenes_plan_and_reports_are_written() {
             json.to_str().unwrap(),
         ]);
         assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        // One record per run, in seed order, with every figure the summaries have.
+        let report: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+        let records = report["records"].as_array().expect("per-run records");
+        assert_eq!(records.len(), 2);
+        for (k, r) in records.iter().enumerate() {
+            assert_eq!(r["seed"], k as u64 + 1);
+            assert!(
+                ["solved", "timed_out"].contains(&r["outcome"].as_str().unwrap()),
+                "{r}"
+            );
+            assert!(r["figures"]["total_s"].as_f64().unwrap() > 0.0, "{r}");
+            assert!(r["figures"].get("transits").is_some(), "{r}");
+        }
         reports.push(json);
     }
     let svg = d.join("scaling.svg");

@@ -281,7 +281,6 @@ impl Planner for RmrStar {
 
     fn plan(&self, ctx: &PlanContext) -> Outcome {
         let started = Instant::now();
-        let deadline = ctx.termination.time_limit.map(|t| started + t);
         let problem = ctx.problem;
         let mut stats = PlanStats::default();
         let failed = |kind, stats| Outcome {
@@ -307,7 +306,20 @@ impl Planner for RmrStar {
         };
         roadmap.prepare(self.params.transition_cost);
         stats.add_extra(figures::ROADMAP_S, started.elapsed().as_secs_f64());
+        // The build is not interrupted; one that overran the budget ends the run.
+        if ctx
+            .termination
+            .time_limit
+            .is_some_and(|t| started.elapsed() >= t)
+        {
+            stats.total_s = started.elapsed().as_secs_f64();
+            stats.timed_out_in = Some("roadmap".into());
+            return failed(OutcomeKind::TimedOut, stats);
+        }
+        // The budget is per phase: a roadmap that was slow to build (a busy machine) does not
+        // eat the query's time.
         let q0 = Instant::now();
+        let deadline = ctx.termination.time_limit.map(|t| q0 + t);
         let result = query::query(
             problem,
             &modes,
@@ -335,6 +347,7 @@ impl Planner for RmrStar {
                 }
             }
             None if deadline.is_some_and(|d| Instant::now() >= d) => {
+                stats.timed_out_in = Some("query".into());
                 failed(OutcomeKind::TimedOut, stats)
             }
             None => failed(OutcomeKind::Exhausted, stats),

@@ -1,6 +1,6 @@
 //! The command line of the `mopl` program (clap) and [`main`], which runs it with a registry:
-//! list the bundled scenarios, plan one, validate a plan file, benchmark a scenario over many
-//! seeds, generate scenes for the scaling study.
+//! list the bundled scenarios, check one, plan one, validate a plan file, benchmark a scenario
+//! over many seeds, generate scenes for the scaling study.
 //!
 //! Exit codes: 0 success (a plan found, a plan valid, a benchmark run), 1 no plan or an invalid
 //! plan, 2 bad input (arguments, scenario or plan files).
@@ -142,6 +142,14 @@ enum Command {
         /// Record the plan for the Rerun viewer into this file (needs the `rerun` feature).
         #[arg(long, value_name = "PLAN.rrd")]
         rrd: Option<PathBuf>,
+    },
+    /// Checks a scenario without planning: prints the robot's joints in order, the joints
+    /// held off the chain and the self-collision pairs left out, and finds goals no plan can
+    /// reach (a robot goal in collision, an object goal inside an obstacle or on no support,
+    /// an object out of a grasp's reach); exit 2 on an error.
+    Check {
+        /// A bundled scenario's name or the path of a .ron file.
+        scenario: String,
     },
     /// Checks a plan file against a scenario with the independent validator.
     Validate {
@@ -292,6 +300,12 @@ fn run(registry: Registry, args: Vec<OsString>) -> ExitCode {
             out,
         } => cli::roadmap::build(registry, &scenario, seed, &out),
         Command::Validate { scenario, plan } => cli::commands::validate(registry, &scenario, &plan),
+        Command::Check { scenario } => {
+            cli::commands::Loaded::read(registry, &scenario).and_then(|loaded| {
+                let built = loaded.build()?;
+                cli::check::check(&loaded, &built)
+            })
+        }
         Command::Report { report } => match report {
             ReportKind::Table1 { reports } => cli::benchmarks::table1(&reports).map(|md| {
                 print!("{md}");

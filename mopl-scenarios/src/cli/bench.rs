@@ -14,7 +14,7 @@ use rayon::prelude::*;
 
 use super::charts::{self, RunFigures};
 use super::commands::{Failure, Limits, Loaded, run};
-use super::report::{BenchReport, rows, summaries, table};
+use super::report::{BenchReport, RunRecord, rows, summaries, table};
 use crate::Registry;
 use crate::planfile::PlanFile;
 
@@ -116,6 +116,7 @@ pub fn bench(registry: &Registry, a: &BenchArgs) -> Result<ExitCode, Failure> {
                     &built.problem.contact_kinds,
                 )
                 .with_cost(outcome.stats.cost)
+                .with_joints(&*built.problem.robot)
                 .write(&path)
                 .map_err(|e| format!("{}: cannot write the plan: {e}", path.display()))?;
             }
@@ -139,10 +140,19 @@ pub fn bench(registry: &Registry, a: &BenchArgs) -> Result<ExitCode, Failure> {
                 };
             }
         }
+        let solved = outcome.solved();
+        let mut stats = outcome.stats;
+        // Every run without a plan says what was in its way, whatever its planner reports.
+        if !solved && stats.search.is_none() {
+            stats.search = Some(mopl_core::SearchReport {
+                collisions: built.problem.world.top_collisions(5),
+                ..Default::default()
+            });
+        }
         let r = RunResult {
             seed,
             kind: outcome.kind,
-            stats: outcome.stats,
+            stats,
             has_plan: outcome.trajectory.is_some(),
             violation,
         };
@@ -182,7 +192,13 @@ pub fn bench(registry: &Registry, a: &BenchArgs) -> Result<ExitCode, Failure> {
             eprintln!("seed {}: reported solved but returned no plan", r.seed);
         } else if r.kind != OutcomeKind::Solved {
             // Unsolved seeds are named so they can be rerun with `mopl plan --seed`.
-            eprintln!("seed {}: no plan ({:?})", r.seed, r.kind);
+            match &r.stats.timed_out_in {
+                Some(phase) => eprintln!(
+                    "seed {}: no plan ({:?} in its {phase} phase)",
+                    r.seed, r.kind
+                ),
+                None => eprintln!("seed {}: no plan ({:?})", r.seed, r.kind),
+            }
         }
     }
     let solved: Vec<&PlanStats> = results
@@ -192,6 +208,19 @@ pub fn bench(registry: &Registry, a: &BenchArgs) -> Result<ExitCode, Failure> {
         .collect();
     // Every figure any run reports, so a report of no solved run still has its keys.
     let rows = rows(&results.iter().map(|r| &r.stats).collect::<Vec<_>>());
+    let records = results
+        .iter()
+        .map(|r| {
+            RunRecord::new(
+                r.seed,
+                r.kind,
+                &r.stats,
+                r.counts(),
+                r.violation.clone(),
+                &rows,
+            )
+        })
+        .collect();
     let report = BenchReport {
         scenario: loaded.name().to_owned(),
         objects,
@@ -205,6 +234,7 @@ pub fn bench(registry: &Registry, a: &BenchArgs) -> Result<ExitCode, Failure> {
         jobs,
         seed0: a.seed0,
         stats: summaries(&rows, &solved),
+        records,
         rows,
     };
     let ended = |k: OutcomeKind| results.iter().filter(|r| r.kind == k).count();

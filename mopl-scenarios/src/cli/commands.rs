@@ -51,10 +51,12 @@ impl<'r> Loaded<'r> {
         })
     }
 
-    /// Loads a scenario and checks that it builds.
+    /// Loads a scenario and checks that it builds and that its goal can be reached at all
+    /// (`mopl check`'s errors end the command before it plans).
     pub fn new(registry: &'r Registry, arg: &str) -> Result<Loaded<'r>, Failure> {
         let loaded = Loaded::read(registry, arg)?;
-        loaded.build()?;
+        let built = loaded.build()?;
+        super::check::preflight(&loaded.scenario, &built)?;
         Ok(loaded)
     }
 
@@ -171,11 +173,15 @@ pub fn run(built: &Built, budget: &Budget, seed: u64) -> Outcome {
     )
 }
 
-/// Why a run ended, in words.
-pub fn describe(kind: OutcomeKind, budget: &Budget) -> String {
+/// Why a run ended, in words; a planner whose budget applies per phase says which ran out.
+pub fn describe(kind: OutcomeKind, stats: &PlanStats, budget: &Budget) -> String {
+    let t = budget.timeout.as_secs_f64();
     match kind {
         OutcomeKind::Solved => "solved".into(),
-        OutcomeKind::TimedOut => format!("no plan within {} s", budget.timeout.as_secs_f64()),
+        OutcomeKind::TimedOut => match &stats.timed_out_in {
+            Some(phase) => format!("no plan within {t} s of its {phase} phase"),
+            None => format!("no plan within {t} s"),
+        },
         OutcomeKind::IterationLimit => format!(
             "no plan within {} iterations",
             budget.max_iterations.unwrap_or_default()
@@ -218,6 +224,52 @@ fn summary(s: &PlanStats, solved: bool) -> String {
     lines.join("\n")
 }
 
+/// What a run without a plan saw, for its summary: how near the search came to the goal, what
+/// each primitive did, and the pairs of bodies most often in the way (from the problem's
+/// world when the planner reports no search of its own).
+pub fn why_no_plan(s: &PlanStats, problem: &Problem) -> Vec<String> {
+    let mut lines = Vec::new();
+    let report = s.search.clone().unwrap_or_else(|| mopl_core::SearchReport {
+        collisions: problem.world.top_collisions(5),
+        ..Default::default()
+    });
+    let mut near: Vec<String> = report
+        .nearest_goal
+        .iter()
+        .map(|(name, d)| format!("{name} {d:.3} m"))
+        .collect();
+    if let Some(g) = report.robot_goal_gap {
+        near.push(format!("the robot {g:.3} (joint space)"));
+    }
+    if !near.is_empty() {
+        lines.push(format!("  nearest to goal  {}", near.join(", ")));
+    }
+    for t in &report.primitives {
+        lines.push(format!(
+            "  {:<16} {} asked, {} useful, {} tried: {} IK failed, {} no motion, {} blocked, \
+             {} cut short, {} whole",
+            t.name,
+            t.asked,
+            t.useful,
+            t.tried,
+            t.ik_failed,
+            t.no_motion,
+            t.blocked,
+            t.cut_short,
+            t.whole
+        ));
+    }
+    if !report.collisions.is_empty() {
+        let pairs: Vec<String> = report
+            .collisions
+            .iter()
+            .map(|(a, b, n)| format!("{a}–{b} {n}"))
+            .collect();
+        lines.push(format!("  in the way       {}", pairs.join(", ")));
+    }
+    lines
+}
+
 /// What `mopl plan` was asked.
 pub struct PlanArgs {
     /// Scenario name or path.
@@ -248,10 +300,15 @@ pub fn plan(registry: &Registry, a: &PlanArgs) -> Result<ExitCode, Failure> {
     say!(
         "{}: {} (planner {planner}, seed {})",
         loaded.name(),
-        describe(outcome.kind, &budget),
+        describe(outcome.kind, &outcome.stats, &budget),
         a.seed
     );
     say!("{}", summary(&outcome.stats, outcome.solved()));
+    if !outcome.solved() {
+        for line in why_no_plan(&outcome.stats, &built.problem) {
+            say!("{line}");
+        }
+    }
     let plan = outcome.trajectory.as_ref().filter(|_| outcome.solved());
     // Every plan is checked by the independent validator before it is reported as one.
     let verdict = plan.map(|t| {
@@ -274,6 +331,7 @@ pub fn plan(registry: &Registry, a: &PlanArgs) -> Result<ExitCode, Failure> {
                     &built.problem.contact_kinds,
                 )
                 .with_cost(outcome.stats.cost)
+                .with_joints(&*built.problem.robot)
                 .write(path)
                 .map_err(|e| format!("{}: cannot write the plan: {e}", path.display()))?;
                 say!("plan written to {}", path.display());
@@ -421,7 +479,14 @@ pub fn validate(
             loaded.name()
         );
     }
+    let named = crate::planfile::joint_names(&*problem.robot);
     let verdict = match file.trajectory(&problem.contact_kinds) {
+        // A plan for another robot (or the same joints in another order) is refused by name.
+        _ if !file.joints.is_empty() && file.joints != named => Err(format!(
+            "the plan's joints are [{}], the scenario's robot's [{}]",
+            file.joints.join(", "),
+            named.join(", ")
+        )),
         Err(e) => Err(e.to_string()),
         Ok(t) => {
             let transition_cost = match file.cost {

@@ -7,6 +7,7 @@ mod args;
 mod bench;
 mod benchmarks;
 mod charts;
+mod check;
 mod commands;
 mod footprint;
 mod player;

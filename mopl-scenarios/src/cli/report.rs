@@ -2,10 +2,10 @@
 //! the solved runs. The figures every planner reports come first, then the planner's own
 //! extras, the applications of each contact kind and the segments of each primitive, by name.
 
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write;
 
-use mopl_core::PlanStats;
+use mopl_core::{OutcomeKind, PlanStats};
 use serde::Serialize;
 
 use super::stats::Summary;
@@ -243,9 +243,71 @@ pub struct BenchReport {
     pub seed0: u64,
     /// Summary per figure over the solved runs (all 0 when none was solved).
     pub stats: StatsSummaries,
+    /// One record per run, in seed order: to find the slow seeds, rerun one, or join runs.
+    pub records: Vec<RunRecord>,
     /// The rows of the text table, for [`table`].
     #[serde(skip)]
     pub rows: Vec<Row>,
+}
+
+/// One run of a benchmark: its seed, how it ended, and every figure it reported.
+#[derive(Debug, Clone, Serialize)]
+pub struct RunRecord {
+    /// The run's seed (`mopl plan --seed` reruns it).
+    pub seed: u64,
+    /// How it ended: `solved`, `timed_out`, `iteration_limit`, `vertex_limit` or
+    /// `exhausted`.
+    pub outcome: &'static str,
+    /// A plan came back and the validator accepted it: the run counts as solved.
+    pub valid: bool,
+    /// The validator's complaint about the returned plan.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub violation: Option<String>,
+    /// For planners whose budget applies per phase: the phase that ran out of time.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub timed_out_in: Option<String>,
+    /// Every figure of the run by the keys of `stats` (RMR*'s `roadmap_s` and `query_s`
+    /// apart), whether or not it was solved.
+    pub figures: BTreeMap<String, f64>,
+    /// For a run without a plan: what its search saw (nearest approach to the goal per
+    /// object, what each primitive did, the pairs most often in the way).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub search: Option<mopl_core::SearchReport>,
+}
+
+impl RunRecord {
+    /// The record of a run that ended as `kind` with `stats`, figures read as `rows` read them.
+    pub fn new(
+        seed: u64,
+        kind: OutcomeKind,
+        stats: &PlanStats,
+        valid: bool,
+        violation: Option<String>,
+        rows: &[Row],
+    ) -> RunRecord {
+        let mut figures: BTreeMap<String, f64> = rows
+            .iter()
+            .map(|r| (r.key.clone(), r.figure.of(stats)))
+            .collect();
+        for (key, kind) in TABLE_I_CONTACTS {
+            figures.insert(key.into(), stats.contact_count(kind) as f64);
+        }
+        RunRecord {
+            seed,
+            outcome: match kind {
+                OutcomeKind::Solved => "solved",
+                OutcomeKind::TimedOut => "timed_out",
+                OutcomeKind::IterationLimit => "iteration_limit",
+                OutcomeKind::VertexLimit => "vertex_limit",
+                OutcomeKind::Exhausted => "exhausted",
+            },
+            valid,
+            violation,
+            timed_out_in: stats.timed_out_in.clone(),
+            figures,
+            search: stats.search.clone(),
+        }
+    }
 }
 
 fn number(v: f64, count: bool) -> String {
@@ -371,6 +433,7 @@ mod tests {
             jobs: 2,
             seed0: 1,
             stats: summaries(&rows, solved),
+            records: Vec::new(),
             rows,
         }
     }
