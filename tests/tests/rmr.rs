@@ -1,7 +1,7 @@
 //! RMR* queries on the bundled cube tasks: lazy checking that removes only colliding edges,
 //! searches that screen as they settle finding the same cheapest path, prepared roadmaps,
 //! small tasks solved and validated with their cost recomputed, post-processing, the same
-//! plan whatever the number of threads, and clear errors.
+//! plan whatever the number of threads, clear errors, and a timed-out run naming its phase.
 
 use mopl_core::collision::CheckScope;
 use mopl_core::cost::check_cost;
@@ -312,4 +312,20 @@ fn what_rmr_star_cannot_take_is_a_clear_scenario_error() {
     );
     let e = load(text.replace("transition_cost: 3.0", "transition_cost: 0.0"));
     assert!(e.contains("transition_cost must be > 0"), "{e}");
+}
+
+#[test]
+fn a_run_that_runs_out_of_time_says_in_which_phase() {
+    use mopl_core::{OutcomeKind, Termination};
+    // No time at all: the roadmap is built (a build is not interrupted) and has overrun its
+    // budget, so the run ends there and says so.
+    let built = rmr_cube(1, 1);
+    let out = built.plan(Termination::time(std::time::Duration::ZERO), 1);
+    assert_eq!(out.kind, OutcomeKind::TimedOut);
+    assert_eq!(out.stats.timed_out_in.as_deref(), Some("roadmap"));
+    assert!(out.trajectory.is_none());
+    // With time, the query's budget starts when the roadmap is done; a run that does not run
+    // out names no phase.
+    let out = run(&built, 1);
+    assert_eq!(out.stats.timed_out_in, None, "{:?}", out.kind);
 }
