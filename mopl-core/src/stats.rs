@@ -152,28 +152,6 @@ impl PrimitiveTally {
             ..PrimitiveTally::default()
         }
     }
-
-    /// Adds `other`'s counts to this tally's (of the same primitive).
-    pub fn add(&mut self, other: &PrimitiveTally) {
-        self.asked += other.asked;
-        self.useful += other.useful;
-        self.tried += other.tried;
-        self.ik_failed += other.ik_failed;
-        self.no_motion += other.no_motion;
-        self.blocked += other.blocked;
-        self.cut_short += other.cut_short;
-        self.whole += other.whole;
-    }
-
-    /// Adds the tallies `from` into `into`, primitive by primitive (`into` grows to match).
-    pub fn add_all(into: &mut Vec<PrimitiveTally>, from: &[PrimitiveTally]) {
-        for (k, t) in from.iter().enumerate() {
-            match into.get_mut(k) {
-                Some(mine) => mine.add(t),
-                None => into.push(t.clone()),
-            }
-        }
-    }
 }
 
 /// How a run ended.

@@ -128,7 +128,7 @@ struct Search<'a> {
     stats: PlanStats,
     times: Times,
     restarts: u64,
-    /// What the primitives did, over every extension.
+    /// What the primitives did, over every extension (lent to each extension's context).
     tallies: Vec<PrimitiveTally>,
 }
 
@@ -220,6 +220,8 @@ impl<'a> Search<'a> {
                     problem, rng, ext, ..
                 } = self;
                 let mut ctx = PropagateCtx::new(problem, rng);
+                // The run's tallies go with the context and come back: no copy per extension.
+                ctx.tallies = std::mem::take(&mut self.tallies);
                 let mut last = at;
                 let mut added_any = false;
                 let mut complete = true;
@@ -248,7 +250,7 @@ impl<'a> Search<'a> {
                     &mut accept,
                 );
                 self.stats.ik_s += ctx.ik_seconds;
-                PrimitiveTally::add_all(&mut self.tallies, &ctx.tallies);
+                self.tallies = ctx.tallies;
                 (
                     added_any.then_some(last),
                     added_any && complete && plan.reached,
@@ -269,6 +271,8 @@ impl<'a> Search<'a> {
                     break 'backward (None, false);
                 }
                 let mut ctx = PropagateCtx::new(problem, rng);
+                // The run's tallies go with the context and come back: no copy per extension.
+                ctx.tallies = std::mem::take(&mut self.tallies);
                 let plan = esp::plan_checked(
                     problem,
                     target,
@@ -285,7 +289,7 @@ impl<'a> Search<'a> {
                     },
                 );
                 self.stats.ik_s += ctx.ik_seconds;
-                PrimitiveTally::add_all(&mut self.tallies, &ctx.tallies);
+                self.tallies = ctx.tallies;
                 // A backward motion that does not end at the vertex cannot join the tree.
                 if plan.reached && !plan.segments.is_empty() {
                     let e = self.ext.extend(tree, at, &plan.segments);

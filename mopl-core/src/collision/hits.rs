@@ -1,11 +1,11 @@
 //! What a run ran into: how often each pair of bodies was the collision the collision world's
 //! counted queries found, for the report of a run that found no plan.
 
-use std::sync::atomic::{AtomicU32, Ordering};
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use super::{BodyId, CollisionWorld};
 
-/// Most pair counters a world keeps (4 MiB of them).
+/// Most pair counters a world keeps (8 MiB of them).
 const MAX_COUNTERS: usize = 1 << 20;
 
 impl CollisionWorld {
@@ -14,7 +14,7 @@ impl CollisionWorld {
     pub(super) fn with_hit_counters(mut self) -> CollisionWorld {
         let n = self.links.len() + self.obstacles.len() + self.objects.len();
         if n.saturating_mul(n) <= MAX_COUNTERS {
-            self.hits = (0..n * n).map(|_| AtomicU32::new(0)).collect();
+            self.hits = (0..n * n).map(|_| AtomicU64::new(0)).collect();
         }
         self
     }
@@ -45,8 +45,7 @@ impl CollisionWorld {
             let (x, y) = (self.slot(a), self.slot(b));
             let (lo, hi) = (x.min(y), x.max(y));
             if let Some(c) = self.hits.get(lo * n + hi) {
-                // Saturating: a count that overflows still ranks first.
-                let _ = c.fetch_update(Ordering::Relaxed, Ordering::Relaxed, |v| v.checked_add(1));
+                c.fetch_add(1, Ordering::Relaxed);
             }
         }
     }
@@ -59,7 +58,7 @@ impl CollisionWorld {
             .hits
             .iter()
             .enumerate()
-            .map(|(i, c)| (u64::from(c.load(Ordering::Relaxed)), i))
+            .map(|(i, c)| (c.load(Ordering::Relaxed), i))
             .filter(|&(c, _)| c > 0)
             .collect();
         pairs.sort_by(|a, b| b.0.cmp(&a.0).then(a.1.cmp(&b.1)));

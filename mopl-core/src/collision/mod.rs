@@ -8,7 +8,7 @@ mod hits;
 mod tests;
 
 use std::ops::ControlFlow;
-use std::sync::atomic::{AtomicU32, AtomicU64, Ordering};
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use parry3d_f64::math::Vec3 as PVec3;
 use parry3d_f64::query;
@@ -79,7 +79,7 @@ pub struct CollisionWorld {
     free: AtomicU64,
     /// How often each pair of bodies was the collision a counted query found, by
     /// [`CollisionWorld::slot`] (row the lower): what a run that found no plan ran into.
-    hits: Vec<AtomicU32>,
+    hits: Vec<AtomicU64>,
 }
 
 impl std::fmt::Debug for CollisionWorld {

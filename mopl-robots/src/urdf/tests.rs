@@ -87,16 +87,20 @@ fn loading_errors() {
     assert!(matches!(err(&text, d()), RobotError::BadLimits { .. }));
 }
 
+/// A URDF of one revolute joint whose moving link is the mesh `file` scaled by `scale`; the
+/// mesh is named on line 2.
+fn one_mesh(file: &str, scale: f64) -> String {
+    format!(
+        r#"<robot name="m"><link name="a"/><link name="b"><collision>
+        <geometry><mesh filename="{file}" scale="{scale} {scale} {scale}"/></geometry></collision></link>
+        <joint name="j" type="revolute"><parent link="a"/><child link="b"/>
+        <limit lower="-1" upper="1" velocity="1"/></joint></robot>"#
+    )
+}
+
 #[test]
 fn mesh_errors_name_link_line_and_file() {
-    let with_mesh = |file: &str| {
-        format!(
-            r#"<robot name="m"><link name="a"/><link name="b"><collision>
-            <geometry><mesh filename="{file}"/></geometry></collision></link>
-            <joint name="j" type="revolute"><parent link="a"/><child link="b"/>
-            <limit lower="-1" upper="1" velocity="1"/></joint></robot>"#
-        )
-    };
+    let with_mesh = |file: &str| one_mesh(file, 1.0);
     let dir = std::env::temp_dir().join(format!("mopl-urdf-dae-{}", std::process::id()));
     std::fs::create_dir_all(dir.join("meshes")).unwrap();
     std::fs::write(dir.join("meshes/hand.dae"), "<COLLADA/>").unwrap();
@@ -141,14 +145,7 @@ fn stl_mesh_becomes_convex_points() {
     stl += "endsolid t\n";
     std::fs::write(dir.join("meshes/tet.stl"), stl).unwrap();
     std::fs::write(dir.join("meshes/bad.stl"), "solid nothing useful").unwrap();
-    let text = |file: &str| {
-        format!(
-            r#"<robot name="m"><link name="a"/><link name="b"><collision>
-            <geometry><mesh filename="{file}" scale="2 2 2"/></geometry></collision></link>
-            <joint name="j" type="revolute"><parent link="a"/><child link="b"/>
-            <limit lower="-1" upper="1" velocity="1"/></joint></robot>"#
-        )
-    };
+    let text = |file: &str| one_mesh(file, 2.0);
     let p = SerialChainParams::default;
     let r = SerialChain::from_urdf_str(&text("package://pkg/meshes/tet.stl"), Some(&dir), p());
     let e = SerialChain::from_urdf_str(&text("meshes/bad.stl"), Some(&dir), p());
@@ -168,10 +165,7 @@ fn obj_mesh_becomes_one_hull_or_convex_pieces() {
     let dir = std::env::temp_dir().join(format!("mopl-urdf-obj-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::write(dir.join("l.obj"), crate::mesh::tests::l_shape_obj()).unwrap();
-    let text = r#"<robot name="m"><link name="a"/><link name="b"><collision>
-        <geometry><mesh filename="l.obj" scale="0.1 0.1 0.1"/></geometry></collision></link>
-        <joint name="j" type="revolute"><parent link="a"/><child link="b"/>
-        <limit lower="-1" upper="1" velocity="1"/></joint></robot>"#;
+    let text = &one_mesh("l.obj", 0.1);
     let hull = SerialChain::from_urdf_str(text, Some(&dir), SerialChainParams::default());
     let split = SerialChain::from_urdf_str(
         text,
@@ -214,14 +208,7 @@ fn package_meshes_load_unchanged_from_pybullet_and_ros_layouts() {
     // A ROS package elsewhere, named by the package map.
     std::fs::create_dir_all(root.join("share/franka_description/meshes")).unwrap();
     std::fs::write(root.join("share/franka_description/meshes/link0.obj"), &obj).unwrap();
-    let urdf = |file: &str| {
-        format!(
-            r#"<robot name="m"><link name="a"/><link name="b"><collision>
-            <geometry><mesh filename="{file}" scale="0.1 0.1 0.1"/></geometry></collision></link>
-            <joint name="j" type="revolute"><parent link="a"/><child link="b"/>
-            <limit lower="-1" upper="1" velocity="1"/></joint></robot>"#
-        )
-    };
+    let urdf = |file: &str| one_mesh(file, 0.1);
     std::fs::write(
         root.join("panda/pybullet.urdf"),
         urdf("package://meshes/collision/link0.obj"),
