@@ -48,6 +48,12 @@ pub struct MoplRrtParams {
     /// nothing. Helps where connecting means moving several objects in one chain (MEKA
     /// CLEAN-UP); costs where connections are short (the KUKA tasks).
     pub connect_forward: bool,
+    /// Let the backward tree keep the part of a free motion (no object in contact) that is
+    /// clear from its vertex, as the forward tree does, instead of only motions clear whole.
+    /// The part of a free motion that ends at the vertex is itself a free motion, so what is
+    /// kept is valid; motions in contact stay all or nothing (the tail of a push does not
+    /// start where a push may).
+    pub backward_partial: bool,
 }
 
 impl Default for MoplRrtParams {
@@ -59,6 +65,7 @@ impl Default for MoplRrtParams {
             random_goal_roots: true,
             restart_after: None,
             connect_forward: false,
+            backward_partial: false,
         }
     }
 }
@@ -273,6 +280,8 @@ impl<'a> Search<'a> {
                 let mut ctx = PropagateCtx::new(problem, rng);
                 // The run's tallies go with the context and come back: no copy per extension.
                 ctx.tallies = std::mem::take(&mut self.tallies);
+                let partial = self.p.backward_partial;
+                let mut usable_part = false;
                 let plan = esp::plan_checked(
                     problem,
                     target,
@@ -283,6 +292,14 @@ impl<'a> Search<'a> {
                     &mut |segments| {
                         if checker.segments_pass_probes(segments) {
                             esp::Accepted::All
+                        } else if partial
+                            && segments.last().is_some_and(|s| *s.end() == vertex)
+                            && segments.iter().all(|s| s.contact.object.is_none())
+                        {
+                            // The last application, free of contact: its part clear from
+                            // the vertex is kept.
+                            usable_part = true;
+                            esp::Accepted::Part
                         } else {
                             esp::Accepted::Nothing
                         }
@@ -291,7 +308,7 @@ impl<'a> Search<'a> {
                 self.stats.ik_s += ctx.ik_seconds;
                 self.tallies = ctx.tallies;
                 // A backward motion that does not end at the vertex cannot join the tree.
-                if plan.reached && !plan.segments.is_empty() {
+                if (plan.reached || usable_part) && !plan.segments.is_empty() {
                     let e = self.ext.extend(tree, at, &plan.segments);
                     (e.added.last().copied(), e.complete)
                 } else {

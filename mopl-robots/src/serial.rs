@@ -31,6 +31,11 @@ pub const MEKA_TORSO_ARM_URDF: &str = include_str!("../robots/meka_torso_arm.urd
 /// [`PANDA_TOOL`] from the tip `panda_hand`.
 pub const PANDA_URDF: &str = include_str!("../robots/panda.urdf");
 
+/// The project's KUKA LBR iiwa 14 R820 (`robots/iiwa14.urdf`): the published kinematics and
+/// limits, collision cylinders and spheres of the project's own. Its flange is the link
+/// `iiwa_link_ee`. No meshes, so it needs no `base_dir`.
+pub const IIWA14_URDF: &str = include_str!("../robots/iiwa14.urdf");
+
 /// The Panda's tool centre point: 0.1034 m beyond the hand frame, between the fingertips.
 pub const PANDA_TOOL: XyzRpy = ([0.0, 0.0, 0.1034], [0.0; 3]);
 

@@ -28,6 +28,8 @@ const BUNDLED: &[(&str, &str)] = &[
     ("rmr_cube_6", include_str!("../scenarios/rmr_cube_6.ron")),
     ("rmr_cube_7", include_str!("../scenarios/rmr_cube_7.ron")),
     ("ptr_cube_2", include_str!("../scenarios/ptr_cube_2.ron")),
+    ("panda_cage", include_str!("../scenarios/panda_cage.ron")),
+    ("iiwa_cage", include_str!("../scenarios/iiwa_cage.ron")),
 ];
 
 /// The names of the bundled scenarios.

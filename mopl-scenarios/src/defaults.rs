@@ -15,7 +15,7 @@ use mopl_primitives::{
     Pickup, PickupParams, Push, PushParams, TransferRigid, TransferRigidParams, Transit,
     TransitParams,
 };
-use mopl_robots::serial::{KUKA_LWR4_URDF, MEKA_TORSO_ARM_URDF, PANDA_URDF};
+use mopl_robots::serial::{IIWA14_URDF, KUKA_LWR4_URDF, MEKA_TORSO_ARM_URDF, PANDA_URDF};
 use mopl_robots::{
     Packages, PlanarBase, PlanarBaseParams, RobotError, SerialChain, SerialChainParams,
 };
@@ -149,7 +149,7 @@ pub(crate) fn register(r: &mut Registry) -> Result<(), RegistryError> {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct SerialChainSpec {
-    /// A built-in model's name (`kuka_lwr4`, `meka_torso_arm`, `panda`) or a URDF file,
+    /// A built-in model's name (`kuka_lwr4`, `meka_torso_arm`, `panda`, `iiwa14`) or a URDF file,
     /// relative to the scenario file.
     urdf: String,
     /// Folders of the packages the URDF's `package://NAME/…` meshes name, by package name,
@@ -167,6 +167,7 @@ fn builtin_urdf(name: &str) -> Option<&'static str> {
         "kuka_lwr4" => Some(KUKA_LWR4_URDF),
         "meka_torso_arm" => Some(MEKA_TORSO_ARM_URDF),
         "panda" => Some(PANDA_URDF),
+        "iiwa14" => Some(IIWA14_URDF),
         _ => None,
     }
 }

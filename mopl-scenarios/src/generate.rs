@@ -1,9 +1,13 @@
 //! Scenario generators: MOBILE BLOCKED with 1 to 8 movable objects, for studying how planning
-//! scales with the number of objects (the MOPL paper's stated limitation).
+//! scales with the number of objects (the MOPL paper's stated limitation), and the sphere-cage
+//! families of narrow passages (`cage`).
 
 use std::ops::RangeInclusive;
 
 use crate::bundled;
+
+mod cage;
+pub use cage::{CAGE_FAMILIES, cage};
 
 /// The object counts [`mobile_blocked`] can make.
 pub const MOBILE_BLOCKED_OBJECTS: RangeInclusive<usize> = 1..=8;

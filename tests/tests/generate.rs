@@ -1,9 +1,10 @@
 //! The scaling study's scenes (`mopl_scenarios::generate::mobile_blocked`): every object count
 //! gives a valid scenario — it builds, so its start is collision-free and its goal lies on a
 //! support — whose goal is free of the walls and boxes, and the smallest and largest scenes
-//! solve with plans the validator accepts.
+//! solve with plans the validator accepts. The cage families' instances solve and validate too.
 
-use mopl_scenarios::generate::{MOBILE_BLOCKED_OBJECTS, mobile_blocked};
+use mopl_scenarios::Registry;
+use mopl_scenarios::generate::{CAGE_FAMILIES, MOBILE_BLOCKED_OBJECTS, cage, mobile_blocked};
 use mopl_tests::{build_str, solved_valid};
 
 #[test]
@@ -44,5 +45,16 @@ fn the_smallest_and_largest_scenes_solve_and_validate() {
             &format!("mobile_blocked_n{n}.ron"),
         );
         solved_valid(&b, 1, &format!("{n} objects"));
+    }
+}
+
+#[test]
+fn cage_instances_solve_with_their_settings_and_validate() {
+    let registry = Registry::with_defaults();
+    for family in CAGE_FAMILIES {
+        let text = cage(family, 3, &registry).unwrap();
+        let b = build_str(&text, &format!("{family}_3.ron"));
+        assert_eq!(b.problem.robot.dof(), 7);
+        solved_valid(&b, 1, family);
     }
 }

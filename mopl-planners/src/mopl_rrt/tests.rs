@@ -1,5 +1,5 @@
-//! Tests of the MOPL planner on the room task: plans valid and reproducible, restarts and
-//! forward connections sound, bad parameters and tasks refused.
+//! Tests of the MOPL planner on the room task: plans valid and reproducible, restarts, forward
+//! connections and a backward tree grown by clear parts sound, bad parameters and tasks refused.
 
 use mopl_core::{ValidationOptions, validate};
 
@@ -92,4 +92,87 @@ fn bad_parameters_and_tasks_are_refused_naming_what_is_wrong() {
     let e = planner(d()).check(&table()).unwrap_err();
     assert!(e.to_string().contains("primitives"), "{e}");
     assert!(planner(d()).check(&room()).is_ok());
+}
+
+#[test]
+fn a_backward_tree_keeps_the_clear_part_of_a_free_motion_only_when_asked() {
+    let problem = room();
+    let sampler = crate::FocusSampler::new("focus", Default::default()).expect("a sampler");
+    let metric = crate::SummedMetric::new("summed", Default::default()).expect("a metric");
+    let base = |x: f64, y: f64| {
+        let mut c = problem.start.clone();
+        c.robot = vec![x, y];
+        c
+    };
+    // The vertex west of the wall; the motion to it starts east of the wall, so only its
+    // western part is clear.
+    let (vertex, target) = (base(0.0, 1.5), base(1.5, 1.5));
+    for partial in [false, true] {
+        let p = MoplRrtParams {
+            backward_partial: partial,
+            ..MoplRrtParams::default()
+        };
+        let mut s = Search {
+            problem: &problem,
+            sampler: &sampler,
+            metric: &metric,
+            p: &p,
+            rng: Rng::seed_from_u64(1),
+            ext: Extender::new(&problem, p.extend_step),
+            stats: PlanStats::default(),
+            times: Times::default(),
+            restarts: 0,
+            tallies: Vec::new(),
+        };
+        let mut tree = Tree::new(
+            TreeRoot::Goal,
+            mopl_core::IndexBuilder::build(&mopl_core::LinearScanBuilder::new("linear")),
+        );
+        let tool = problem.robot.tool_pose(&vertex.robot);
+        tree.add(vertex.clone(), tool, None, None);
+        let (last, whole) = s.extend(&mut tree, 0, &target, false, Phase::Propagate);
+        assert!(!whole);
+        if !partial {
+            assert_eq!((last, tree.len()), (None, 1), "all or nothing");
+            continue;
+        }
+        let last = last.expect("the clear part is kept");
+        // Kept from the vertex up to the wall's face less the base's radius (0.7), its
+        // motion running towards the vertex, free and labelled as the transit it is part of.
+        assert!(tree.len() > 1);
+        for v in 1..tree.len() {
+            let x = tree.configs[v].robot[0];
+            assert!((0.0..=0.7).contains(&x), "{x}");
+        }
+        let path: Vec<&Edge> = tree.path_edges(last);
+        let t = assemble(&path);
+        assert_eq!(t.end(), Some(&vertex));
+        assert!(t.segments.iter().all(|seg| seg.primitive == "transit"));
+        for seg in &t.segments {
+            assert!(s.ext.checker.line_free(
+                seg.start(),
+                seg.end(),
+                &s.ext.checker.scope(&Contact::FREE)
+            ));
+        }
+    }
+}
+
+#[test]
+fn growing_the_backward_tree_by_clear_parts_gives_valid_plans() {
+    let problem = room();
+    let p = planner(MoplRrtParams {
+        backward_partial: true,
+        ..MoplRrtParams::default()
+    });
+    for seed in 1..=3 {
+        let o = plan(&p, &problem, seed);
+        assert!(o.solved(), "seed {seed}: {:?}", o.kind);
+        validate(
+            &problem,
+            &o.trajectory.expect("a plan"),
+            &Default::default(),
+        )
+        .unwrap_or_else(|v| panic!("seed {seed}: {v}"));
+    }
 }

@@ -1,5 +1,6 @@
-//! Tests of serial chains: structure, forward kinematics by hand, the Jacobian against finite
-//! differences, the motion bound against sampled points, and IK round trips.
+//! Tests of serial chains: structure, forward kinematics by hand (the KUKA arm, the iiwa 14),
+//! the Jacobian against finite differences, the motion bound against sampled points, and IK
+//! round trips.
 
 use super::*;
 use mopl_core::{CollisionWorld, Point3, collision::CheckScope};
@@ -104,6 +105,45 @@ fn kuka_fk_hand_computed() {
     assert!(close(&poses[2], [0.0, 0.0, 0.31]));
     assert!(close(&poses[4], [0.0, 0.0, 0.71]));
     assert!(close(&poses[6], [-0.39, 0.0, 0.71]));
+}
+
+#[test]
+fn iiwa14_has_the_published_lengths_and_limits_and_is_free_at_rest() {
+    let tip = SerialChainParams {
+        tip: Some("iiwa_link_ee".into()),
+        ..SerialChainParams::default()
+    };
+    let r = SerialChain::from_urdf_str(IIWA14_URDF, None, tip).unwrap();
+    assert_eq!(r.dof(), 7);
+    for (l, d) in r
+        .limits()
+        .iter()
+        .zip([170.0_f64, 120., 170., 120., 170., 120., 175.])
+    {
+        assert!((l.max - d.to_radians()).abs() < 1e-6 && (l.min + d.to_radians()).abs() < 1e-6);
+    }
+    // Base to A2 0.36 m, A2 to A4 0.42 m, A4 to A6 0.40 m, A6 to the flange 0.126 m.
+    let top = 0.36 + 0.42 + 0.40 + 0.126;
+    let t0 = r.tool_pose(&[0.0; 7]);
+    assert!(close(&t0, [0.0, 0.0, top]), "{t0}");
+    // A2 at 90°: the rest of the arm lies horizontal at the shoulder's height.
+    let mut q = [0.0; 7];
+    q[1] = FRAC_PI_2;
+    let p = r.tool_pose(&q).translation.vector;
+    assert!(
+        (p.x.abs() - (top - 0.36)).abs() < 1e-9 && p.y.abs() < 1e-9 && (p.z - 0.36).abs() < 1e-9
+    );
+    // A4 at 90°: the forearm horizontal at the elbow's height, 0.40 + 0.126 out.
+    let mut q = [0.0; 7];
+    q[3] = FRAC_PI_2;
+    let p = r.tool_pose(&q).translation.vector;
+    assert!((p.x.hypot(p.y) - 0.526).abs() < 1e-9 && (p.z - 0.78).abs() < 1e-9);
+    let world = CollisionWorld::new(&r, &[], &[]).unwrap();
+    let mut poses = vec![Iso3::identity(); r.links().len()];
+    for q in [[0.0; 7], [0.0, 0.3, 0.0, -1.2, 0.0, 0.8, 0.0]] {
+        r.link_poses(&q, &mut poses);
+        assert!(world.is_free(&poses, &[], CheckScope::ALL), "{q:?}");
+    }
 }
 
 #[test]

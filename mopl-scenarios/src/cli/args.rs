@@ -158,13 +158,17 @@ enum Command {
         /// The plan file, as `mopl plan --out` writes it.
         plan: PathBuf,
     },
-    /// Writes a generated scenario: MOBILE BLOCKED with a given number of objects.
+    /// Writes a generated scenario: MOBILE BLOCKED with a given number of objects, or an
+    /// instance of a sphere-cage family of narrow passages.
     Generate {
-        /// The family of scenes; `mobile_blocked` is the one there is.
+        /// The family: `mobile_blocked` (needs --objects), `iiwa_cage` or `panda_cage` (--seed).
         family: String,
-        /// Movable objects in the scene (1 to 8).
+        /// Movable objects in a mobile_blocked scene (1 to 8).
         #[arg(long)]
-        objects: usize,
+        objects: Option<usize>,
+        /// The instance of a cage family (0 is the bundled scenario).
+        #[arg(long)]
+        seed: Option<u64>,
         /// Write the scenario to this file instead of printing it.
         #[arg(long, value_name = "SCENARIO.ron")]
         out: Option<PathBuf>,
@@ -325,8 +329,9 @@ fn run(registry: Registry, args: Vec<OsString>) -> ExitCode {
         Command::Generate {
             family,
             objects,
+            seed,
             out,
-        } => cli::commands::generate(&family, objects, out.as_deref()),
+        } => cli::commands::generate(registry, &family, objects, seed, out.as_deref()),
         Command::Bench {
             scenario,
             runs,

@@ -537,13 +537,30 @@ fn verify(
     ))
 }
 
-/// `mopl generate FAMILY --objects N`: the scenario text, printed or written to `out`.
-pub fn generate(family: &str, objects: usize, out: Option<&Path>) -> Result<ExitCode, Failure> {
-    let text = match family {
-        "mobile_blocked" => crate::generate::mobile_blocked(objects)?,
-        other => {
+/// `mopl generate FAMILY --objects N` or `--seed K`: the scenario text, printed or written to
+/// `out`.
+pub fn generate(
+    registry: &Registry,
+    family: &str,
+    objects: Option<usize>,
+    seed: Option<u64>,
+    out: Option<&Path>,
+) -> Result<ExitCode, Failure> {
+    let text = match (family, objects, seed) {
+        ("mobile_blocked", Some(n), None) => crate::generate::mobile_blocked(n)?,
+        ("mobile_blocked", _, _) => {
+            return Err("mobile_blocked scenes take --objects N (and no --seed)".to_owned());
+        }
+        (f, None, Some(k)) if crate::generate::CAGE_FAMILIES.contains(&f) => {
+            crate::generate::cage(f, k, registry)?
+        }
+        (f, _, _) if crate::generate::CAGE_FAMILIES.contains(&f) => {
+            return Err(format!("{f} instances take --seed K (and no --objects)"));
+        }
+        (other, _, _) => {
             return Err(format!(
-                "unknown scene family `{other}`, expected `mobile_blocked`"
+                "unknown scene family `{other}`, expected `mobile_blocked`, {}",
+                crate::generate::CAGE_FAMILIES.join(", ")
             ));
         }
     };
