@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Regenerates BENCHMARKS.md: Table I of the MOPL paper — `mopl bench` on each of the paper's
-# scenarios that mopl bundles, with the paper's timeouts, beside the paper's figures — and the
-# scaling study (MOBILE BLOCKED with 2, 4, 6 and 8 objects, chart in docs/scaling.svg).
+# Regenerates BENCHMARKS.md down to its keep-marker (the sections below it stay as they are):
+# Table I of the MOPL paper — `mopl bench` on each of the paper's scenarios that mopl bundles,
+# with the paper's timeouts, beside the paper's figures — and the scaling study (MOBILE
+# BLOCKED with 2, 4, 6 and 8 objects, chart in docs/scaling.svg).
 #
 #   scripts/table1.sh            200 runs per scenario, as the paper (about 20 minutes on
 #                                2 cores, KUKA CABINET most of them), 100 per scaling scene
@@ -55,6 +56,10 @@ if [[ -n $(git status --porcelain -- '*.rs' '*.ron' '*.toml' '*.urdf') ]]; then
 fi
 cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//' || echo unknown)
 memory=$(awk '/MemTotal/ { printf "%.0f GiB", $2 / 1048576 }' /proc/meminfo)
+# The sections other scripts and measurements wrote, from the marker on, are kept as they are.
+marker='<!-- scripts/table1.sh writes what is above this line; the sections below are kept -->'
+kept=$(sed -n "\|^$marker\$|,\$p" BENCHMARKS.md 2>/dev/null || true)
+[[ -n $kept ]] || kept=$marker
 
 {
     cat <<HEADER
@@ -130,6 +135,8 @@ SCALING
 scripts/table1.sh                                 # this file and docs/scaling.svg
 mopl bench kuka_cabinet --runs 200 --timeout 180  # one scenario
 \`\`\`
+
 FOOTER
+    printf '%s\n' "$kept"
 } > BENCHMARKS.md
 echo "wrote BENCHMARKS.md and docs/scaling.svg" >&2

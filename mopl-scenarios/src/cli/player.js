@@ -222,12 +222,13 @@
   if (hash) { time = Math.min(1, parseFloat(hash[1])) * duration; playing = false; }
   const bare = /(?:^|[#&])bare(?:&|$)/.test(location.hash);
   if (bare) {
-    ["hud", "title", "help", "legend"].forEach(function (id) {
+    ["hud", "title", "help", "legend", "joints"].forEach(function (id) {
       document.getElementById(id).style.display = "none";
     });
   }
   const play = document.getElementById("play"), scrub = document.getElementById("scrub");
   const speedBox = document.getElementById("speed"), label = document.getElementById("label");
+  const jointsBox = document.getElementById("joints");
 
   function frameAt(t) {
     let a = 0, b = count - 1;
@@ -247,6 +248,13 @@
         info.kind + " (" + info.primitive + ", " + info.contact + ")  " +
         time.toFixed(1) + " / " + duration.toFixed(1) + " s"
       : "no plan: the scene at the start";
+    // The robot's joints by their names, at this frame.
+    const dof = data.joints.length;
+    jointsBox.textContent = data.joints.map(function (j, i) {
+      const v = frames.q[dof * frame + i];
+      return j.name + "  " + v.toFixed(3).padStart(7) +
+        (j.turns ? " rad " + (v * 180 / Math.PI).toFixed(1).padStart(7) + "°" : "");
+    }).join("\n");
   }
 
   function draw() {

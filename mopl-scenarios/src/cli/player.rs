@@ -62,14 +62,23 @@ pub(crate) struct SegmentInfo {
     pub(crate) contact: String,
 }
 
-/// The frames: time (s at 1×), segment, the tracked bodies' poses (7 numbers each, flat), and
-/// the tool's position (flat).
+/// The frames: time (s at 1×), segment, the tracked bodies' poses (7 numbers each, flat), the
+/// tool's position (flat) and the robot's joint values (one per joint, flat).
 #[derive(Serialize, Default)]
 pub(crate) struct Frames {
     pub(crate) t: Vec<f64>,
     pub(crate) segment: Vec<usize>,
     pub(crate) poses: Vec<f64>,
     pub(crate) tool: Vec<f64>,
+    pub(crate) q: Vec<f64>,
+}
+
+/// A joint of the robot, for the readout of its values.
+#[derive(Serialize)]
+pub(crate) struct Joint {
+    pub(crate) name: String,
+    /// Its values are angles (rad; the page shows degrees too).
+    pub(crate) turns: bool,
 }
 
 /// Everything the page shows.
@@ -81,6 +90,7 @@ pub(crate) struct Data {
     pub(crate) tracks: usize,
     pub(crate) supports: Vec<Region>,
     pub(crate) segments: Vec<SegmentInfo>,
+    pub(crate) joints: Vec<Joint>,
     pub(crate) frames: Frames,
 }
 
@@ -238,7 +248,17 @@ pub(crate) fn scene(problem: &Problem, plan: Option<&Trajectory>, title: &str) -
         }
         let tool = robot.tool_pose(&config.robot).translation.vector;
         frames.tool.extend([tool.x, tool.y, tool.z].map(r4));
+        frames.q.extend(config.robot.iter().map(|&v| r4(v)));
     }
+    // Joints the robot does not name go by their index, as messages call them.
+    let joints = (0..robot.dof())
+        .map(|i| Joint {
+            name: robot
+                .joint_name(i)
+                .map_or_else(|| format!("joint {i}"), str::to_owned),
+            turns: robot.joint_turns(i),
+        })
+        .collect();
     let segments = plan.map_or_else(Vec::new, |p| {
         p.segments
             .iter()
@@ -269,6 +289,7 @@ pub(crate) fn scene(problem: &Problem, plan: Option<&Trajectory>, title: &str) -
             })
             .collect(),
         segments,
+        joints,
         frames,
     }
 }
@@ -364,6 +385,21 @@ mod tests {
         // Fixed bodies have a pose, moving ones a track.
         for b in bodies {
             assert!(b["pose"].is_null() != b["track"].is_null(), "{b}");
+        }
+        // The joints by their URDF names, and their values at every frame, ending at the
+        // plan's end.
+        let joints: Vec<&str> = d["joints"]
+            .as_array()
+            .expect("joints")
+            .iter()
+            .map(|j| j["name"].as_str().expect("a name"))
+            .collect();
+        assert_eq!(joints, ["a1", "a2", "a3", "a4", "a5", "a6", "a7"]);
+        assert_eq!(d["joints"][0]["turns"], true);
+        let values = numbers(&frames["q"]);
+        assert_eq!(values.len(), t.len() * 7);
+        for (v, w) in values[values.len() - 7..].iter().zip(&q) {
+            assert!((v - w).abs() <= 1e-4);
         }
     }
 
