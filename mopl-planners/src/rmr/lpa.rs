@@ -48,6 +48,8 @@ pub(crate) enum Found<V> {
 /// One vertex's search state.
 #[derive(Clone, Copy)]
 struct State<V> {
+    /// The vertex.
+    v: V,
     g: f64,
     rhs: f64,
     h: f64,
@@ -134,6 +136,7 @@ impl<V: Copy + Eq + Ord> Lpa<V> {
             self.slot[i] = self.states.len() as u32;
             let h = graph.heuristic(v, near);
             self.states.push(State {
+                v,
                 g: f64::INFINITY,
                 rhs: f64::INFINITY,
                 h,
@@ -142,6 +145,15 @@ impl<V: Copy + Eq + Ord> Lpa<V> {
             });
         }
         self.slot[i] as usize
+    }
+
+    /// The vertices the search has reached: met, with a path from the start over the edges
+    /// not (yet) found colliding.
+    pub(crate) fn reached(&self) -> impl Iterator<Item = V> + '_ {
+        self.states
+            .iter()
+            .filter(|s| s.g.min(s.rhs).is_finite())
+            .map(|s| s.v)
     }
 
     fn met<G: Graph<V = V>>(&self, graph: &G, v: V) -> Option<usize> {

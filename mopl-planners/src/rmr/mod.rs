@@ -336,6 +336,7 @@ impl Planner for RmrStar {
             return failed(OutcomeKind::Exhausted, stats);
         };
         stats.iterations = found.searches;
+        stats.search = found.search;
         match found.trajectory {
             Some(t) => {
                 stats.cost = found.cost;

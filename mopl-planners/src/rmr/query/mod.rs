@@ -14,7 +14,7 @@ use std::cell::OnceCell;
 use std::collections::HashSet;
 use std::time::Instant;
 
-use mopl_core::{Problem, Trajectory};
+use mopl_core::{Config, Problem, SearchReport, Trajectory};
 use rayon::prelude::*;
 
 use self::check::check;
@@ -58,6 +58,9 @@ pub struct QueryOutcome {
     pub removed: Vec<RemovedEdge>,
     /// Edges checked.
     pub checked: u64,
+    /// Without a plan: how near the vertices the search reached came to the goal (the object
+    /// where each one's mode puts it).
+    pub search: Option<SearchReport>,
     /// Edges screened by their discrete probes: as the searches settle them, and a path's
     /// joins before they are checked.
     pub screened: u64,
@@ -257,6 +260,19 @@ fn search_and_build(
         out.searches += 1;
     };
     let Some((path, _)) = found else {
+        let reached = search.reached().filter_map(|v| {
+            let (c, q) = match v {
+                Vertex::Node { c, n } => (c, &roadmap.nodes[n as usize]),
+                Vertex::Side { t, s } => {
+                    let tr = &roadmap.transitions[t as usize];
+                    (tr.modes[s as usize], &tr.q)
+                }
+                Vertex::Start => (sc as u32, &problem.start.robot),
+                Vertex::Goal => return None,
+            };
+            Some(modes.config(problem, &roadmap.modes[c as usize], q))
+        });
+        out.search = Some(nearest(problem, reached));
         return out;
     };
     let mut runs = runs(&graph, &path);
@@ -288,6 +304,36 @@ fn search_and_build(
     ));
     out.cost = Some(cost);
     out
+}
+
+/// The report of the configurations `reached`: the least distance of each goal object from
+/// its goal and of the robot from its goal, taken a chunk at a time (a large roadmap's search
+/// reaches hundreds of thousands of vertices).
+fn nearest(problem: &Problem, reached: impl Iterator<Item = Config>) -> SearchReport {
+    let mut best: Option<SearchReport> = None;
+    let mut chunk = Vec::with_capacity(4096);
+    let mut reached = reached.peekable();
+    while reached.peek().is_some() {
+        chunk.clear();
+        chunk.extend(reached.by_ref().take(4096));
+        let r = SearchReport::of(problem, &chunk, Vec::new());
+        best = Some(match best {
+            None => r,
+            Some(mut b) => {
+                for (x, y) in b.nearest_goal.iter_mut().zip(&r.nearest_goal) {
+                    x.1 = x.1.min(y.1);
+                }
+                b.robot_goal_gap = match (b.robot_goal_gap, r.robot_goal_gap) {
+                    (Some(x), Some(y)) => Some(x.min(y)),
+                    (x, y) => x.or(y),
+                };
+                b
+            }
+        });
+    }
+    let mut report = best.unwrap_or_else(|| SearchReport::of(problem, &[], Vec::new()));
+    report.collisions = problem.world.top_collisions(5);
+    report
 }
 
 #[cfg(test)]

@@ -1,5 +1,6 @@
 //! Tests of a query's parts: the cost of runs, shortcuts that only shorten and keep a run's
-//! ends, and a query's plan whose cost is its runs' and whose held runs carry the cube.
+//! ends, a query's plan whose cost is its runs' and whose held runs carry the cube, and the
+//! report of a query without a plan.
 
 use mopl_core::cost::path_cost;
 use mopl_core::{ValidationOptions, validate};
@@ -118,4 +119,29 @@ fn a_query_plans_a_pick_and_place_whose_cost_is_its_own() {
     assert!(held.first() == Some(&false) && held.last() == Some(&false) && held.contains(&true));
     assert!(plan.segments.iter().all(|s| s.primitive == "rmr_star"));
     assert!(out.searches >= 1 && out.checked > 0);
+}
+
+#[test]
+fn a_query_without_a_plan_reports_how_near_its_search_came() {
+    let problem = table();
+    let rmr = rmr();
+    let mut roadmap = rmr.build_roadmap(&problem, 1).expect("a roadmap");
+    // A goal square of 0.1 mm on the right region: no placement the roadmap holds lies in
+    // it, so the search exhausts what it can reach.
+    let mut tiny = table();
+    tiny.goal.objects[0].coords[0] = mopl_core::CoordGoal::Range(0.5, 0.5001);
+    tiny.goal.objects[0].coords[1] = mopl_core::CoordGoal::Range(-0.15, -0.1499);
+    let out = rmr.query(&tiny, &mut roadmap, 1, None).expect("a query");
+    assert!(out.trajectory.is_none());
+    let report = out.search.expect("a report");
+    let [(name, gap)] = &report.nearest_goal[..] else {
+        panic!("one goal object: {:?}", report.nearest_goal);
+    };
+    assert_eq!(name, "cube");
+    // Nearer than where the cube starts (0.3 m away), and not there.
+    let start = problem.start.objects[0];
+    let from_start = (start.position() - tiny.goal.objects[0].project(&start).position()).norm();
+    assert!(*gap > 0.0 && *gap < from_start - 0.05, "{gap} {from_start}");
+    // The robot's goal is free: no robot gap to report.
+    assert_eq!(report.robot_goal_gap, None);
 }
