@@ -68,6 +68,16 @@ enum ReportKind {
         #[arg(long, value_name = "CHART.svg")]
         svg: PathBuf,
     },
+    /// Joins the --json reports of a campaign's shards (`mopl bench --shard I/N`) into the
+    /// report the campaign run on one machine writes, and prints its table.
+    Merge {
+        /// One report per shard, in any order.
+        #[arg(required = true)]
+        reports: Vec<PathBuf>,
+        /// Write the joined report to this file.
+        #[arg(long, value_name = "OUT.json")]
+        out: Option<PathBuf>,
+    },
     /// Section VI of the RMR* paper: success, cost and times against n, and Table II.
     Rmr {
         /// The directory scripts/rmr_sweep.sh writes (`n<N>/`, `rmr_raw/`, `ptr/`, `ptr_raw/`).
@@ -210,7 +220,27 @@ enum Command {
         /// Every run queries this RMR* roadmap (from `mopl roadmap`) instead of building one.
         #[arg(long, value_name = "ROADMAP.json")]
         roadmap: Option<PathBuf>,
+        /// Run shard I of N (I from 0): of the runs, every Nth from the Ith. `mopl report
+        /// merge` joins the shards' --json reports into the whole campaign's.
+        #[arg(long, value_name = "I/N", value_parser = parse_shard)]
+        shard: Option<(u64, u64)>,
     },
+}
+
+/// `I/N` with N ≥ 1 and I < N.
+fn parse_shard(text: &str) -> Result<(u64, u64), String> {
+    let bad = || {
+        format!("expected I/N with 0 ≤ I < N (as `--shard 0/4` … `--shard 3/4`), found `{text}`")
+    };
+    let (i, n) = text.split_once('/').ok_or_else(bad)?;
+    let (i, n): (u64, u64) = (
+        i.trim().parse().map_err(|_| bad())?,
+        n.trim().parse().map_err(|_| bad())?,
+    );
+    if n == 0 || i >= n {
+        return Err(bad());
+    }
+    Ok((i, n))
 }
 
 /// The whole `mopl` program with the plugins of `registry`: parses the process's arguments and
@@ -319,6 +349,7 @@ fn run(registry: Registry, args: Vec<OsString>) -> ExitCode {
                 print!("{md}");
                 ExitCode::SUCCESS
             }),
+            ReportKind::Merge { reports, out } => cli::merge::merge_files(&reports, out.as_deref()),
             ReportKind::Scaling { reports, svg } => {
                 cli::benchmarks::scaling(&reports, &svg).map(|md| {
                     print!("{md}");
@@ -343,6 +374,7 @@ fn run(registry: Registry, args: Vec<OsString>) -> ExitCode {
             plans,
             svg,
             roadmap,
+            shard,
         } => cli::bench::bench(
             registry,
             &cli::bench::BenchArgs {
@@ -356,6 +388,7 @@ fn run(registry: Registry, args: Vec<OsString>) -> ExitCode {
                 plans,
                 svg,
                 roadmap,
+                shard,
             },
         ),
     };

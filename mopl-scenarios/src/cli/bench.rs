@@ -14,7 +14,7 @@ use rayon::prelude::*;
 
 use super::charts::{self, RunFigures};
 use super::commands::{Failure, Limits, Loaded, run};
-use super::report::{BenchReport, RunRecord, rows, summaries, table};
+use super::report::{BenchReport, RunRecord, Shard, failures, rows, summaries, table};
 use crate::Registry;
 use crate::planfile::PlanFile;
 
@@ -40,6 +40,8 @@ pub struct BenchArgs {
     pub svg: Option<PathBuf>,
     /// An RMR* roadmap file every run queries.
     pub roadmap: Option<PathBuf>,
+    /// Run only this share of the runs: (index from 0, count).
+    pub shard: Option<(u64, u64)>,
 }
 
 /// The result of one seed.
@@ -83,12 +85,30 @@ pub fn bench(registry: &Registry, a: &BenchArgs) -> Result<ExitCode, Failure> {
         std::fs::create_dir_all(dir)
             .map_err(|e| format!("{}: cannot create the directory: {e}", dir.display()))?;
     }
+    let shard = a.shard.map(|(index, count)| Shard {
+        index,
+        count,
+        campaign_runs: a.runs,
+    });
+    // The campaign's seeds, or this shard's share of them: every count-th from seed0 + index,
+    // so that each shard gets a like mix of easy and hard seeds.
+    let seeds: Vec<u64> = (a.seed0..=last_seed)
+        .filter(|s| shard.is_none_or(|sh| sh.holds(s - a.seed0)))
+        .collect();
+    if seeds.is_empty() {
+        return Err(format!(
+            "shard {} of {} holds no run of {}: give at least as many --runs as shards",
+            shard.map_or(0, |s| s.index),
+            shard.map_or(1, |s| s.count),
+            a.runs
+        ));
+    }
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .map_err(|e| format!("cannot start {threads} threads: {e}"))?;
 
-    let bar = ProgressBar::new(a.runs);
+    let bar = ProgressBar::new(seeds.len() as u64);
     bar.set_style(
         ProgressStyle::with_template(
             "{prefix} [{elapsed_precise}] {wide_bar} {pos}/{len} runs, {msg} (eta {eta})",
@@ -167,7 +187,6 @@ pub fn bench(registry: &Registry, a: &BenchArgs) -> Result<ExitCode, Failure> {
     // own parallel parts have the threads the others leave. Otherwise all seeds in one batch,
     // the threads taking the next seed as soon as they are free. An indexed parallel iterator
     // collects in seed order whatever the thread count.
-    let seeds: Vec<u64> = (a.seed0..=last_seed).collect();
     let batch = if jobs < threads { jobs } else { seeds.len() };
     let results: Result<Vec<RunResult>, Failure> = pool.install(|| {
         let mut all = Vec::with_capacity(seeds.len());
@@ -201,14 +220,9 @@ pub fn bench(registry: &Registry, a: &BenchArgs) -> Result<ExitCode, Failure> {
             }
         }
     }
-    let solved: Vec<&PlanStats> = results
-        .iter()
-        .filter(|r| r.counts())
-        .map(|r| &r.stats)
-        .collect();
     // Every figure any run reports, so a report of no solved run still has its keys.
     let rows = rows(&results.iter().map(|r| &r.stats).collect::<Vec<_>>());
-    let records = results
+    let records: Vec<RunRecord> = results
         .iter()
         .map(|r| {
             RunRecord::new(
@@ -221,6 +235,7 @@ pub fn bench(registry: &Registry, a: &BenchArgs) -> Result<ExitCode, Failure> {
             )
         })
         .collect();
+    let solved: Vec<&RunRecord> = records.iter().filter(|r| r.valid).collect();
     let report = BenchReport {
         scenario: loaded.name().to_owned(),
         objects,
@@ -233,21 +248,12 @@ pub fn bench(registry: &Registry, a: &BenchArgs) -> Result<ExitCode, Failure> {
         threads,
         jobs,
         seed0: a.seed0,
+        shard,
         stats: summaries(&rows, &solved),
         records,
         rows,
     };
-    let ended = |k: OutcomeKind| results.iter().filter(|r| r.kind == k).count();
-    let failures = [
-        ("timed out", ended(OutcomeKind::TimedOut)),
-        ("hit the iteration cap", ended(OutcomeKind::IterationLimit)),
-        ("hit the vertex cap", ended(OutcomeKind::VertexLimit)),
-        (
-            "found no path in its roadmap",
-            ended(OutcomeKind::Exhausted),
-        ),
-    ];
-    say!("{}", table(&report, &failures).trim_end());
+    say!("{}", table(&report, &failures(&report.records)).trim_end());
     if let Some(path) = &a.svg {
         let runs: Vec<RunFigures> = results
             .iter()

@@ -10,6 +10,7 @@ mod charts;
 mod check;
 mod commands;
 mod footprint;
+mod merge;
 mod player;
 mod report;
 mod rmr_report;

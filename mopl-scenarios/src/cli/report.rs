@@ -6,7 +6,7 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write;
 
 use mopl_core::{OutcomeKind, PlanStats};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::stats::Summary;
 
@@ -71,11 +71,38 @@ fn common(label: &str, key: &str, get: fn(&PlanStats) -> f64, count: bool) -> Ro
     }
 }
 
+/// The keys of the figures every run has, as [`RunRecord::figures`] holds them (the
+/// planners' extras are the others).
+pub const COMMON_KEYS: [&str; 10] = [
+    "total_s",
+    "ik_s",
+    "iterations",
+    "edges",
+    "vertices",
+    "collision_checks",
+    "collision_checks_free",
+    "path_vertices",
+    "path_length_m",
+    "cost",
+];
+
 /// The rows for a set of runs: the common figures, the Table I contact keys, every extra,
 /// contact kind and primitive any of `runs` reports, and the cost when one is claimed.
 pub fn rows(runs: &[&PlanStats]) -> Vec<Row> {
-    let mut rows = vec![common("Total time [s]", "total_s", |s| s.total_s, false)];
     let extras: BTreeSet<&String> = runs.iter().flat_map(|s| s.extras.keys()).collect();
+    let contacts: BTreeSet<&String> = runs.iter().flat_map(|s| s.contacts.keys()).collect();
+    let primitives: BTreeSet<&String> = runs.iter().flat_map(|s| s.primitives.keys()).collect();
+    rows_from(&extras, &contacts, &primitives)
+}
+
+/// The rows of runs that report the extras, contact kinds and primitives named, in table
+/// order.
+pub fn rows_from(
+    extras: &BTreeSet<&String>,
+    contacts: &BTreeSet<&String>,
+    primitives: &BTreeSet<&String>,
+) -> Vec<Row> {
+    let mut rows = vec![common("Total time [s]", "total_s", |s| s.total_s, false)];
     let extra = |name: &String| Row {
         label: format!("  {name}"),
         key: name.clone(),
@@ -120,16 +147,14 @@ pub fn rows(runs: &[&PlanStats]) -> Vec<Row> {
             false,
         ),
     ]);
-    let contacts: BTreeSet<&String> = runs.iter().flat_map(|s| s.contacts.keys()).collect();
-    rows.extend(contacts.into_iter().map(|k| Row {
+    rows.extend(contacts.iter().map(|&k| Row {
         label: format!("Contacts `{k}`"),
         key: k.clone(),
         figure: Figure::Contact(k.clone()),
         count: true,
         optional: false,
     }));
-    let primitives: BTreeSet<&String> = runs.iter().flat_map(|s| s.primitives.keys()).collect();
-    rows.extend(primitives.into_iter().map(|k| Row {
+    rows.extend(primitives.iter().map(|&k| Row {
         label: format!("Segments of `{k}`"),
         key: k.clone(),
         figure: Figure::Primitive(k.clone()),
@@ -193,25 +218,31 @@ impl Serialize for StatsSummaries {
     }
 }
 
-/// Summaries of every row of `rows` over the solved runs' figures (the Table I contact keys
-/// included).
-pub fn summaries(rows: &[Row], solved: &[&PlanStats]) -> StatsSummaries {
-    let summary = |f: &dyn Fn(&PlanStats) -> f64| {
-        let values: Vec<f64> = solved.iter().map(|s| f(s)).collect();
+/// Summaries of every row of `rows` over the solved runs' records (the Table I contact keys
+/// included), in the order given.
+pub fn summaries(rows: &[Row], solved: &[&RunRecord]) -> StatsSummaries {
+    let summary = |f: &dyn Fn(&RunRecord) -> f64| {
+        let values: Vec<f64> = solved.iter().map(|r| f(r)).collect();
         Summary::of(&values)
     };
+    let get = |m: &BTreeMap<String, f64>, k: &str| m.get(k).copied().unwrap_or(0.0);
     let mut out = StatsSummaries::default();
     for r in rows {
-        let s = summary(&|p| r.figure.of(p));
         match r.figure {
-            Figure::Contact(_) => out.contacts.push((r.key.clone(), s)),
-            Figure::Primitive(_) => out.primitives.push((r.key.clone(), s)),
-            _ => out.flat.push((r.key.clone(), s)),
+            Figure::Contact(_) => out
+                .contacts
+                .push((r.key.clone(), summary(&|x| get(&x.contacts, &r.key)))),
+            Figure::Primitive(_) => out
+                .primitives
+                .push((r.key.clone(), summary(&|x| get(&x.primitives, &r.key)))),
+            _ => out
+                .flat
+                .push((r.key.clone(), summary(&|x| get(&x.figures, &r.key)))),
         }
     }
-    for (key, kind) in TABLE_I_CONTACTS {
-        let s = summary(&|p| p.contact_count(kind) as f64);
-        out.flat.push((key.into(), s));
+    for (key, _) in TABLE_I_CONTACTS {
+        out.flat
+            .push((key.into(), summary(&|x| get(&x.figures, key))));
     }
     out
 }
@@ -241,6 +272,9 @@ pub struct BenchReport {
     pub jobs: usize,
     /// First seed.
     pub seed0: u64,
+    /// For a report of one shard of a campaign (`mopl bench --shard`): which one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub shard: Option<Shard>,
     /// Summary per figure over the solved runs (all 0 when none was solved).
     pub stats: StatsSummaries,
     /// One record per run, in seed order: to find the slow seeds, rerun one, or join runs.
@@ -250,14 +284,34 @@ pub struct BenchReport {
     pub rows: Vec<Row>,
 }
 
+/// Which share of a campaign's runs a report holds: of the seeds `seed0 + k` for `k` below
+/// `campaign_runs`, those with `k % count == index`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Shard {
+    /// This shard's number, from 0.
+    pub index: u64,
+    /// Shards in the campaign.
+    pub count: u64,
+    /// Runs of the whole campaign.
+    pub campaign_runs: u64,
+}
+
+impl Shard {
+    /// Does the campaign's run number `k` (its seed less `seed0`) belong to this shard?
+    pub fn holds(&self, k: u64) -> bool {
+        k % self.count == self.index
+    }
+}
+
 /// One run of a benchmark: its seed, how it ended, and every figure it reported.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct RunRecord {
     /// The run's seed (`mopl plan --seed` reruns it).
     pub seed: u64,
     /// How it ended: `solved`, `timed_out`, `iteration_limit`, `vertex_limit` or
     /// `exhausted`.
-    pub outcome: &'static str,
+    pub outcome: String,
     /// A plan came back and the validator accepted it: the run counts as solved.
     pub valid: bool,
     /// The validator's complaint about the returned plan.
@@ -267,8 +321,12 @@ pub struct RunRecord {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub timed_out_in: Option<String>,
     /// Every figure of the run by the keys of `stats` (RMR*'s `roadmap_s` and `query_s`
-    /// apart), whether or not it was solved.
+    /// apart), whether or not it was solved; the contact kinds and primitives apart.
     pub figures: BTreeMap<String, f64>,
+    /// Applications of each contact kind, by the keys of `stats.contacts`.
+    pub contacts: BTreeMap<String, f64>,
+    /// Segments of each primitive, by the keys of `stats.primitives`.
+    pub primitives: BTreeMap<String, f64>,
     /// For a run without a plan: what its search saw (nearest approach to the goal per
     /// object, what each primitive did, the pairs most often in the way).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -285,29 +343,78 @@ impl RunRecord {
         violation: Option<String>,
         rows: &[Row],
     ) -> RunRecord {
-        let mut figures: BTreeMap<String, f64> = rows
-            .iter()
-            .map(|r| (r.key.clone(), r.figure.of(stats)))
-            .collect();
+        let (mut figures, mut contacts, mut primitives) =
+            (BTreeMap::new(), BTreeMap::new(), BTreeMap::new());
+        for r in rows {
+            let into = match r.figure {
+                Figure::Contact(_) => &mut contacts,
+                Figure::Primitive(_) => &mut primitives,
+                _ => &mut figures,
+            };
+            into.insert(r.key.clone(), r.figure.of(stats));
+        }
         for (key, kind) in TABLE_I_CONTACTS {
             figures.insert(key.into(), stats.contact_count(kind) as f64);
         }
         RunRecord {
             seed,
-            outcome: match kind {
-                OutcomeKind::Solved => "solved",
-                OutcomeKind::TimedOut => "timed_out",
-                OutcomeKind::IterationLimit => "iteration_limit",
-                OutcomeKind::VertexLimit => "vertex_limit",
-                OutcomeKind::Exhausted => "exhausted",
-            },
+            outcome: OUTCOMES
+                .iter()
+                .find(|o| o.0 == kind)
+                .map_or("unknown", |o| o.1)
+                .into(),
             valid,
             violation,
             timed_out_in: stats.timed_out_in.clone(),
             figures,
+            contacts,
+            primitives,
             search: stats.search.clone(),
         }
     }
+}
+
+/// Gives `record` a 0 for every figure of `rows` it lacks, as [`RunRecord::new`] writes one for
+/// a figure its run did not report.
+pub fn complete(rows: &[Row], record: &mut RunRecord) {
+    for r in rows {
+        let into = match r.figure {
+            Figure::Contact(_) => &mut record.contacts,
+            Figure::Primitive(_) => &mut record.primitives,
+            _ => &mut record.figures,
+        };
+        into.entry(r.key.clone()).or_insert(0.0);
+    }
+}
+
+/// How runs end, by their name in a record and in the text table's tally of the runs without
+/// a plan.
+const OUTCOMES: [(OutcomeKind, &str, &str); 5] = [
+    (OutcomeKind::Solved, "solved", "solved"),
+    (OutcomeKind::TimedOut, "timed_out", "timed out"),
+    (
+        OutcomeKind::IterationLimit,
+        "iteration_limit",
+        "hit the iteration cap",
+    ),
+    (
+        OutcomeKind::VertexLimit,
+        "vertex_limit",
+        "hit the vertex cap",
+    ),
+    (
+        OutcomeKind::Exhausted,
+        "exhausted",
+        "found no path in its roadmap",
+    ),
+];
+
+/// How the runs of `records` that found no plan ended, for [`table`]: what, how many.
+pub fn failures(records: &[RunRecord]) -> Vec<(&'static str, usize)> {
+    OUTCOMES[1..]
+        .iter()
+        .map(|&(_, key, what)| (what, records.iter().filter(|r| r.outcome == key).count()))
+        .collect()
 }
 
 fn number(v: f64, count: bool) -> String {
@@ -327,17 +434,26 @@ fn number(v: f64, count: bool) -> String {
 /// runs.
 pub fn table(report: &BenchReport, failures: &[(&str, usize)]) -> String {
     let mut s = String::new();
+    let seeds = match report.shard {
+        None => format!(
+            "seeds {}..={}",
+            report.seed0,
+            report.seed0 + report.runs.saturating_sub(1) as u64
+        ),
+        Some(sh) => format!(
+            "shard {}/{} of seeds {}..={} (every {}th from {})",
+            sh.index,
+            sh.count,
+            report.seed0,
+            report.seed0 + sh.campaign_runs.saturating_sub(1),
+            sh.count,
+            report.seed0 + sh.index
+        ),
+    };
     let _ = writeln!(
         s,
-        "{} ({}): {} runs, seeds {}..={}, timeout {} s, threads {}, {} at a time",
-        report.scenario,
-        report.planner,
-        report.runs,
-        report.seed0,
-        report.seed0 + report.runs.saturating_sub(1) as u64,
-        report.timeout_s,
-        report.threads,
-        report.jobs
+        "{} ({}): {} runs, {seeds}, timeout {} s, threads {}, {} at a time",
+        report.scenario, report.planner, report.runs, report.timeout_s, report.threads, report.jobs
     );
     let mut rest: Vec<String> = failures
         .iter()
@@ -420,6 +536,11 @@ mod tests {
 
     fn report(solved: &[&PlanStats]) -> BenchReport {
         let rows = rows(solved);
+        let records: Vec<RunRecord> = solved
+            .iter()
+            .enumerate()
+            .map(|(k, s)| RunRecord::new(k as u64 + 1, OutcomeKind::Solved, s, true, None, &rows))
+            .collect();
         BenchReport {
             scenario: "s".into(),
             objects: 1,
@@ -432,8 +553,9 @@ mod tests {
             threads: 2,
             jobs: 2,
             seed0: 1,
-            stats: summaries(&rows, solved),
-            records: Vec::new(),
+            shard: None,
+            stats: summaries(&rows, &records.iter().collect::<Vec<_>>()),
+            records,
             rows,
         }
     }
