@@ -26,6 +26,8 @@ fn every_bundled_scenario_loads_and_builds() {
             "rmr_cube_6",
             "rmr_cube_7",
             "ptr_cube_2",
+            "panda_cage",
+            "iiwa_cage",
         ]
     );
     for name in names {
@@ -176,5 +178,37 @@ fn cube_tasks_are_the_seven_of_the_rmr_star_paper() {
             "{name}: any final pose"
         );
         assert_eq!(b.planner.transition_cost(), Some(3.0), "{name}");
+    }
+}
+
+#[test]
+fn the_cages_are_the_vamp_example_s_with_the_issue_s_configurations() {
+    for (name, start, goal) in [
+        (
+            "panda_cage",
+            [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785],
+            [2.35, 1.0, 0.0, -0.8, 0.0, 2.5, 0.785],
+        ),
+        (
+            "iiwa_cage",
+            [0.0, 0.3, 0.0, -1.2, 0.0, 0.8, 0.0],
+            [2.35, 1.2, 0.0, -0.3, 0.0, 0.3, 0.0],
+        ),
+    ] {
+        let b = load(name)
+            .unwrap()
+            .build(&Registry::with_defaults())
+            .unwrap();
+        let p = &b.problem;
+        assert_eq!(p.start.robot, start, "{name}");
+        let g: Vec<CoordGoal> = goal.iter().map(|&v| CoordGoal::Fixed(v)).collect();
+        assert_eq!(p.goal.robot, g, "{name}");
+        let spheres: Vec<_> = p.world.obstacles().collect();
+        assert_eq!(spheres.len(), 14, "{name}");
+        for (_, at, shape) in spheres {
+            assert_eq!(*shape, mopl_core::Shape::Sphere { radius: 0.2 });
+            let z = at.translation.vector.z;
+            assert!(z == 0.25 || z == 0.8, "{name}: {z}");
+        }
     }
 }

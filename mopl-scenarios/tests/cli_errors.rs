@@ -119,7 +119,7 @@ fn missing_scenario_file_lists_the_bundled_ones() {
             "`{p}` is neither a bundled scenario nor an existing file; bundled scenarios: \
              `mobile_blocked`, `mobile_blocked_3`, `kuka_table`, `kuka_cabinet`, `meka_cleanup`, \
              `rmr_cube_1`, `rmr_cube_2`, `rmr_cube_3`, `rmr_cube_4`, `rmr_cube_5`, `rmr_cube_6`, \
-             `rmr_cube_7` or `ptr_cube_2`"
+             `rmr_cube_7`, `ptr_cube_2`, `panda_cage` or `iiwa_cage`"
         ),
     );
 }

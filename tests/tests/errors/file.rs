@@ -298,7 +298,7 @@ fn missing_file_lists_bundled_scenarios() {
         "`no/such/scenario.ron` is neither a bundled scenario nor an existing file; bundled \
          scenarios: `mobile_blocked`, `mobile_blocked_3`, `kuka_table`, `kuka_cabinet`, \
          `meka_cleanup`, `rmr_cube_1`, `rmr_cube_2`, `rmr_cube_3`, `rmr_cube_4`, `rmr_cube_5`, \
-         `rmr_cube_6`, `rmr_cube_7` or `ptr_cube_2`"
+         `rmr_cube_6`, `rmr_cube_7`, `ptr_cube_2`, `panda_cage` or `iiwa_cage`"
     );
     assert!(e.location().is_none());
 }
