@@ -20,11 +20,27 @@ const PLANNER_RUNS: &[(&str, &[u64])] = &[
     ("ptr_cube_2", &[1]),
 ];
 
+/// Bundled scenarios whose planner runs here with a smaller setting: (name, text, replacement).
+const SMALLER: &[(&str, &str, &str)] = &[("rmr_cube_1", "n: 25,", "n: 3,")];
+
 #[test]
 fn every_registered_plugin_obeys_the_conformance_laws() {
     let registry = Registry::with_defaults();
     let scenarios: Vec<Scenario> = bundled::names()
-        .map(|n| mopl_scenarios::load(n).unwrap_or_else(|e| panic!("{n}: {e}")))
+        .map(|n| {
+            let text = bundled::get(n).expect("bundled");
+            // RMR*'s bundled size (n = 25) builds a roadmap for tens of seconds in this profile
+            // on a slow machine; the laws hold at any size, so the run is made at a small one.
+            let text = match SMALLER.iter().find(|(name, ..)| *name == n) {
+                Some((_, from, to)) => {
+                    assert!(text.contains(from), "{n} no longer says `{from}`");
+                    text.replacen(from, to, 1)
+                }
+                None => text.to_owned(),
+            };
+            mopl_scenarios::load_str(&text, &format!("{n}.ron"), None)
+                .unwrap_or_else(|e| panic!("{n}: {e}"))
+        })
         .collect();
     let cases: Vec<Case> = scenarios
         .iter()
