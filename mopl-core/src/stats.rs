@@ -74,43 +74,46 @@ pub struct SearchReport {
 impl SearchReport {
     /// The report of a search over `problem` that reached the configurations `reached` and
     /// whose primitives did `primitives`; the colliding pairs are the problem's world's.
-    pub fn of(
+    /// `reached` is walked once, so a large search's configurations need not be gathered.
+    pub fn of<C: std::borrow::Borrow<crate::Config>>(
         problem: &Problem,
-        reached: &[crate::Config],
+        reached: impl IntoIterator<Item = C>,
         primitives: Vec<PrimitiveTally>,
     ) -> SearchReport {
         let goal = &problem.goal;
-        let nearest_goal = (0..problem.objects.len())
+        let objects: Vec<usize> = (0..problem.objects.len())
             .filter(|&i| !goal.objects[i].is_free())
-            .map(|i| {
-                let gap = reached
-                    .iter()
-                    .map(|c| {
-                        let p = c.objects[i];
-                        let g = goal.objects[i].project(&p);
-                        (p.position() - g.position()).norm()
-                    })
-                    .fold(f64::INFINITY, f64::min);
-                (problem.objects[i].name.clone(), gap)
-            })
             .collect();
-        let robot_goal_gap = goal
+        let robot_goal = goal
             .robot
             .iter()
-            .any(|g| !matches!(g, crate::CoordGoal::Free))
-            .then(|| {
-                reached
+            .any(|g| !matches!(g, crate::CoordGoal::Free));
+        let mut gaps = vec![f64::INFINITY; objects.len()];
+        let mut robot_gap = f64::INFINITY;
+        for c in reached {
+            let c = c.borrow();
+            for (gap, &i) in gaps.iter_mut().zip(&objects) {
+                let p = c.objects[i];
+                let g = goal.objects[i].project(&p);
+                *gap = gap.min((p.position() - g.position()).norm());
+            }
+            if robot_goal {
+                let d = c
+                    .robot
                     .iter()
-                    .map(|c| {
-                        c.robot
-                            .iter()
-                            .zip(&goal.robot)
-                            .map(|(v, g)| (v - g.project(*v)).powi(2))
-                            .sum::<f64>()
-                            .sqrt()
-                    })
-                    .fold(f64::INFINITY, f64::min)
-            });
+                    .zip(&goal.robot)
+                    .map(|(v, g)| (v - g.project(*v)).powi(2))
+                    .sum::<f64>()
+                    .sqrt();
+                robot_gap = robot_gap.min(d);
+            }
+        }
+        let nearest_goal = objects
+            .iter()
+            .zip(gaps)
+            .map(|(&i, gap)| (problem.objects[i].name.clone(), gap))
+            .collect();
+        let robot_goal_gap = robot_goal.then_some(robot_gap);
         SearchReport {
             nearest_goal,
             robot_goal_gap,

@@ -109,34 +109,32 @@ fn forward_kinematics(bencher: Bencher, name: &str) {
     });
 }
 
-/// One discrete check of a free configuration: every pair tested, poses included.
-#[divan::bench(args = SCENARIOS)]
-fn check_free(bencher: Bencher, name: &str) {
-    let c = get(name);
+/// One discrete check of `config`: its link poses, then every pair tested (a colliding one
+/// may stop at its first contact).
+fn check(bencher: Bencher, c: &'static Case, config: &'static Config) {
     let mut links = vec![Iso3::identity(); c.problem.robot.links().len()];
     bencher.bench_local(|| {
         c.problem
             .robot
-            .link_poses(black_box(&c.free.robot), &mut links);
+            .link_poses(black_box(&config.robot), &mut links);
         c.problem
             .world
-            .is_free(&links, black_box(&c.free.objects), CheckScope::ALL)
+            .is_free(&links, black_box(&config.objects), CheckScope::ALL)
     });
 }
 
-/// One discrete check of a configuration in collision: it may stop at the first contact.
+/// A free configuration.
+#[divan::bench(args = SCENARIOS)]
+fn check_free(bencher: Bencher, name: &str) {
+    let c = get(name);
+    check(bencher, c, &c.free);
+}
+
+/// A configuration in collision.
 #[divan::bench(args = SCENARIOS)]
 fn check_colliding(bencher: Bencher, name: &str) {
     let c = get(name);
-    let mut links = vec![Iso3::identity(); c.problem.robot.links().len()];
-    bencher.bench_local(|| {
-        c.problem
-            .robot
-            .link_poses(black_box(&c.colliding.robot), &mut links);
-        c.problem
-            .world
-            .is_free(&links, black_box(&c.colliding.objects), CheckScope::ALL)
-    });
+    check(bencher, c, &c.colliding);
 }
 
 /// One free edge of up to 0.35 rad per joint, checked as the planners check an extension:

@@ -10,6 +10,16 @@ fn planner(p: MoplRrtParams) -> MoplRrt {
     MoplRrt::new("mopl_rrt", p).expect("valid parameters")
 }
 
+/// A run of `p` on `problem` that solved, its plan accepted by the validator.
+fn solved_valid(p: &MoplRrt, problem: &Problem, seed: u64) -> Outcome {
+    let o = plan(p, problem, seed);
+    assert!(o.solved(), "seed {seed}: {:?}", o.kind);
+    let t = o.trajectory.as_ref().expect("a plan");
+    validate(problem, t, &ValidationOptions::default())
+        .unwrap_or_else(|v| panic!("seed {seed}: {v}"));
+    o
+}
+
 #[test]
 fn plans_push_the_can_past_the_wall_and_validate() {
     let problem = room();
@@ -46,14 +56,7 @@ fn connecting_from_the_forward_tree_and_restarting_give_valid_plans() {
     });
     let mut restarted = false;
     for seed in 1..=4 {
-        let o = plan(&p, &problem, seed);
-        assert!(o.solved(), "seed {seed}: {:?}", o.kind);
-        validate(
-            &problem,
-            &o.trajectory.expect("a plan"),
-            &Default::default(),
-        )
-        .unwrap_or_else(|v| panic!("seed {seed}: {v}"));
+        let o = solved_valid(&p, &problem, seed);
         let restarts = o.stats.extra(figures::RESTARTS);
         // A restart begins after every 30 fruitless iterations, none after the plan.
         assert_eq!(
@@ -166,13 +169,6 @@ fn growing_the_backward_tree_by_clear_parts_gives_valid_plans() {
         ..MoplRrtParams::default()
     });
     for seed in 1..=3 {
-        let o = plan(&p, &problem, seed);
-        assert!(o.solved(), "seed {seed}: {:?}", o.kind);
-        validate(
-            &problem,
-            &o.trajectory.expect("a plan"),
-            &Default::default(),
-        )
-        .unwrap_or_else(|v| panic!("seed {seed}: {v}"));
+        solved_valid(&p, &problem, seed);
     }
 }

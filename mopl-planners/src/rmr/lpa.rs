@@ -48,8 +48,6 @@ pub(crate) enum Found<V> {
 /// One vertex's search state.
 #[derive(Clone, Copy)]
 struct State<V> {
-    /// The vertex.
-    v: V,
     g: f64,
     rhs: f64,
     h: f64,
@@ -136,7 +134,6 @@ impl<V: Copy + Eq + Ord> Lpa<V> {
             self.slot[i] = self.states.len() as u32;
             let h = graph.heuristic(v, near);
             self.states.push(State {
-                v,
                 g: f64::INFINITY,
                 rhs: f64::INFINITY,
                 h,
@@ -147,13 +144,13 @@ impl<V: Copy + Eq + Ord> Lpa<V> {
         self.slot[i] as usize
     }
 
-    /// The vertices the search has reached: met, with a path from the start over the edges
-    /// not (yet) found colliding.
-    pub(crate) fn reached(&self) -> impl Iterator<Item = V> + '_ {
-        self.states
-            .iter()
-            .filter(|s| s.g.min(s.rhs).is_finite())
-            .map(|s| s.v)
+    /// The indices ([`Graph::index`]) of the vertices the search has reached: met, with a
+    /// path from the start over the edges not (yet) found colliding.
+    pub(crate) fn reached(&self) -> impl Iterator<Item = usize> + '_ {
+        self.slot.iter().enumerate().filter_map(|(i, &s)| {
+            let st = self.states.get(s as usize)?;
+            st.g.min(st.rhs).is_finite().then_some(i)
+        })
     }
 
     fn met<G: Graph<V = V>>(&self, graph: &G, v: V) -> Option<usize> {

@@ -163,6 +163,31 @@ impl Graph<'_> {
         }
     }
 
+    /// The vertex of index `i`: the inverse of [`Graph::index`].
+    pub(super) fn vertex_at(&self, i: usize) -> Vertex {
+        let (per_mode, nodes) = (
+            self.roadmap.len(),
+            self.roadmap.modes.len() * self.roadmap.len(),
+        );
+        let sides = 2 * self.roadmap.transitions.len();
+        if i < nodes {
+            Vertex::Node {
+                c: (i / per_mode) as u32,
+                n: (i % per_mode) as u32,
+            }
+        } else if i < nodes + sides {
+            let k = i - nodes;
+            Vertex::Side {
+                t: (k / 2) as u32,
+                s: (k % 2) as u8,
+            }
+        } else if i == nodes + sides {
+            Vertex::Start
+        } else {
+            Vertex::Goal
+        }
+    }
+
     pub(super) fn vertex_count(&self) -> usize {
         self.roadmap.modes.len() * self.roadmap.len() + 2 * self.roadmap.transitions.len() + 2
     }

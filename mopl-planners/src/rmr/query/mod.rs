@@ -14,7 +14,7 @@ use std::cell::OnceCell;
 use std::collections::HashSet;
 use std::time::Instant;
 
-use mopl_core::{Config, Problem, SearchReport, Trajectory};
+use mopl_core::{Problem, SearchReport, Trajectory};
 use rayon::prelude::*;
 
 use self::check::check;
@@ -260,7 +260,9 @@ fn search_and_build(
         out.searches += 1;
     };
     let Some((path, _)) = found else {
-        let reached = search.reached().filter_map(|v| {
+        let reached = search.reached().filter_map(|i| {
+            let v = graph.vertex_at(i);
+            debug_assert_eq!(Graph::index(&graph, v), i, "vertex_at inverts index");
             let (c, q) = match v {
                 Vertex::Node { c, n } => (c, &roadmap.nodes[n as usize]),
                 Vertex::Side { t, s } => {
@@ -272,7 +274,7 @@ fn search_and_build(
             };
             Some(modes.config(problem, &roadmap.modes[c as usize], q))
         });
-        out.search = Some(nearest(problem, reached));
+        out.search = Some(SearchReport::of(problem, reached, Vec::new()));
         return out;
     };
     let mut runs = runs(&graph, &path);
@@ -304,36 +306,6 @@ fn search_and_build(
     ));
     out.cost = Some(cost);
     out
-}
-
-/// The report of the configurations `reached`: the least distance of each goal object from
-/// its goal and of the robot from its goal, taken a chunk at a time (a large roadmap's search
-/// reaches hundreds of thousands of vertices).
-fn nearest(problem: &Problem, reached: impl Iterator<Item = Config>) -> SearchReport {
-    let mut best: Option<SearchReport> = None;
-    let mut chunk = Vec::with_capacity(4096);
-    let mut reached = reached.peekable();
-    while reached.peek().is_some() {
-        chunk.clear();
-        chunk.extend(reached.by_ref().take(4096));
-        let r = SearchReport::of(problem, &chunk, Vec::new());
-        best = Some(match best {
-            None => r,
-            Some(mut b) => {
-                for (x, y) in b.nearest_goal.iter_mut().zip(&r.nearest_goal) {
-                    x.1 = x.1.min(y.1);
-                }
-                b.robot_goal_gap = match (b.robot_goal_gap, r.robot_goal_gap) {
-                    (Some(x), Some(y)) => Some(x.min(y)),
-                    (x, y) => x.or(y),
-                };
-                b
-            }
-        });
-    }
-    let mut report = best.unwrap_or_else(|| SearchReport::of(problem, &[], Vec::new()));
-    report.collisions = problem.world.top_collisions(5);
-    report
 }
 
 #[cfg(test)]
